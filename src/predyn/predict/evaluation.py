@@ -121,15 +121,18 @@ class Phase:
 
 class Body:
     """Immutable part: model, dynamics (with the task's external loads, whose force and
-    moment values are NLP parameters `load:<name>`), which DOFs are active, and the values
-    the frozen ones are held at (SI)."""
+    moment values are NLP parameters `load:<name>`, or computed from the node by a load
+    model: `load_models` {name: callable(NodeData) -> (force (3,), free moment (3,)),
+    global N and N m}, e.g. a carried box's reaction on a hand), which DOFs are active,
+    and the values the frozen ones are held at (SI)."""
 
-    def __init__(self, model, dynamics, active, frozen_values, params, load_names=()):
+    def __init__(self, model, dynamics, active, frozen_values, params, load_names=(), load_models=None):
         self.model, self.dyn = model, dynamics
         self.active = list(active)
         self.frozen_values = np.asarray(frozen_values, float)
         self.params = params
         self.load_names = tuple(load_names)
+        self.load_models = dict(load_models or {})
         self.point_names = [p.name for p in model.points]
         self.actuated = [i for i, j in enumerate(model.joints) if not _virtual(model, i)]
         self.virtual = [i for i in range(model.ndof) if i not in self.actuated]
@@ -165,20 +168,38 @@ class NodeData:
         self.q = body.full(y[0:na])
         self.qd = body.full(y[na : 2 * na], np.zeros(body.model.ndof))
         self.qdd = body.full(y[2 * na : 3 * na], np.zeros(body.model.ndof))
+        self._memo = {}
+
+    def memo(self, key, compute):
+        """A quantity computed once per node by whoever asks first (e.g. a carried box's
+        pose, read by several terms)."""
+        if key not in self._memo:
+            self._memo[key] = compute()
+        return self._memo[key]
 
     def param(self, name):
         return self.p[self.body.params.slice(name)]
 
     @cached_property
     def _points(self):
-        pos, vel, _ = self.body.dyn.points(self.q, self.qd, self.qdd)
-        return pos, vel
+        return self.body.dyn.points(self.q, self.qd, self.qdd)
 
     def position(self, name):
         return self._points[0][:, self.body.point_names.index(name)]
 
     def velocity(self, name):
         return self._points[1][:, self.body.point_names.index(name)]
+
+    def acceleration(self, name):
+        return self._points[2][:, self.body.point_names.index(name)]
+
+    @cached_property
+    def _frames(self):
+        return self.body.dyn.frames(self.q)
+
+    def rotation(self, frame):
+        """(3, 3) global rotation of a joint frame (index) at the node."""
+        return ca.reshape(self._frames[1][:, frame], 3, 3)
 
     @cached_property
     def com(self):
@@ -194,9 +215,15 @@ class NodeData:
         dyn, b = self.body.dyn, self.body
         if not dyn.loads:
             return dyn.inverse_dynamics(self.q, self.qd, self.qdd)
-        f = ca.horzcat(*[self.param(f"load:{n}") for n in b.load_names])
-        h = ca.SX.zeros(3, len(b.load_names))
-        return dyn.inverse_dynamics(self.q, self.qd, self.qdd, f, h)
+        fs, hs = [], []
+        for n in b.load_names:
+            if n in b.load_models:
+                f, h = b.load_models[n](self)
+            else:
+                f, h = self.param(f"load:{n}"), ca.SX.zeros(3)
+            fs.append(f)
+            hs.append(h)
+        return dyn.inverse_dynamics(self.q, self.qd, self.qdd, ca.horzcat(*fs), ca.horzcat(*hs))
 
     @cached_property
     def wrench(self):

@@ -29,6 +29,7 @@ COMMON_SCHEMA = {
     "type": {"type": "string"},
     "mode": {"enum": ["cost", "path", "endpoint"]},
     "weight": {"type": "number", "minimum": 0},
+    "name": {"type": "string", "description": "a cost term's name (its NLP parameters cost_weight:<name>, cost_scale:<name>)"},
     "phases": {"type": "array", "items": {"type": "string"}, "minItems": 1},
     "at": {"oneOf": [{"type": ["string", "number"]}, {"type": "array", "items": {"type": ["string", "number"]}, "minItems": 2, "maxItems": 2}]},
 }
@@ -60,6 +61,7 @@ class Term:
     weight: float = 1.0
     phases: tuple | None = None
     at: tuple | None = None
+    name: str | None = None
 
     # -- per term ---------------------------------------------------------------------
     def value(self, nodes):  # pragma: no cover - interface
@@ -100,7 +102,8 @@ def _common(spec):
     if at is not None and not isinstance(at, list):
         at = [at]
     return {"mode": spec.get("mode", "path"), "weight": float(spec.get("weight", 1.0)),
-            "phases": tuple(spec["phases"]) if "phases" in spec else None, "at": tuple(at) if at is not None else None}
+            "phases": tuple(spec["phases"]) if "phases" in spec else None, "at": tuple(at) if at is not None else None,
+            "name": spec.get("name")}
 
 
 @dataclass
@@ -393,12 +396,15 @@ class DofValue(Term):
 
 @dataclass
 class PointPosition(Term):
-    """Global positions (m) of named points on chosen axes equal targets."""
+    """Global positions (m) of named points on chosen axes equal targets (within
+    +- tolerance_m: e.g. feet held in place through a lift)."""
 
     kind = "point_position"
-    schema_props = {"targets": {"type": "object"}, "axes": {"type": "array", "items": {"enum": ["x", "y", "z"]}}}
+    schema_props = {"targets": {"type": ["object", "string"], "description": "point -> (3,) m, or a set the task names (walking: step_start, lifting: feet)"}, "axes": {"type": "array", "items": {"enum": ["x", "y", "z"]}},
+                    "tolerance_m": {"type": "number", "minimum": 0}}
     targets: dict = field(default_factory=dict)
     axes: tuple = (0, 1, 2)
+    tolerance: float = 0.0
 
     per_point_axes: dict = field(default_factory=dict)
 
@@ -406,7 +412,7 @@ class PointPosition(Term):
     def from_spec(cls, spec, ctx):
         axes = tuple("xyz".index(a) for a in spec.get("axes", ["x", "y", "z"]))
         return cls(**_common(spec), targets={k: np.asarray(v, float) for k, v in spec["targets"].items()}, axes=axes,
-                   per_point_axes=dict(spec.get("per_point_axes", {})))
+                   per_point_axes=dict(spec.get("per_point_axes", {})), tolerance=float(spec.get("tolerance_m", 0.0)))
 
     def value(self, nodes):
         d = nodes[0]
@@ -417,7 +423,7 @@ class PointPosition(Term):
         return ca.vertcat(*rows)
 
     def bounds(self, nodes):
-        return 0.0, 0.0, 1.0
+        return -self.tolerance, self.tolerance, 1.0
 
 
 def _in_affine_hull(point, points, tol=1e-6):
@@ -458,3 +464,8 @@ def term_schema():
 def glob_match(names, patterns):
     """Names matching any of the shell-style patterns."""
     return [n for n in names if any(fnmatch.fnmatch(n, p) for p in patterns)]
+
+
+from predyn.predict.lifting_terms import LIFTING_TERMS  # noqa: E402  (registers in the catalogue)
+
+TERMS.update({cls.kind: cls for cls in LIFTING_TERMS})

@@ -123,6 +123,14 @@ class WholeBodySetup:
     def name(self):
         return self.case["name"]
 
+    @property
+    def summary_columns(self):
+        """Task-specific columns of summary.parquet."""
+        return {"speed_m_s": float(self.gait["speed_m_s"]), "step_length_m": float(self.gait["step_length_m"])}
+
+    def initial_guess(self):
+        return initial_guess(self)
+
 
 def _support(model, side, points):
     """One foot's Support: its contact points, loaded on the points' frame nearest the root."""
@@ -307,7 +315,57 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
 
     trc = case["transcription"]
     layout = Layout(tuple(act_names), int(trc["control_points"]), T)
+    groups_out = assemble_groups(body, layout, phases, terms, trc, params, closed_end=False)
+
+    lbx, ubx = control_point_bounds(model, active, frozen, layout)
+    opts = {f"ipopt.{k}": v for k, v in case.get("ipopt", {}).items()}
+    nlp = AssembledNLP(layout, groups_out, params.size, lbx, ubx, options=opts, progress=progress)
+    setup = WholeBodySetup(task, case, model, body, layout, phases + [heel_strike_phase(model, phases, jacs)], params, nlp, terms, gait,
+                           case.get("initial", {}),
+                           params.pack(), 0.0, None if data_dir is None else Path(data_dir))
+    setup.build_s = time.perf_counter() - t_build
+    return setup
+
+
+def control_point_bounds(model, active, frozen, layout):
+    """Variable bounds (n_x,): joint limits on the control points (a B-spline stays in
+    the convex hull of its control points, so this is sufficient for the limits)."""
+    names = model.dof_names
+    lo = np.array([model.joints[i].neutral if names[i] in frozen else model.joints[i].lower for i in active])
+    hi = np.array([model.joints[i].neutral if names[i] in frozen else model.joints[i].upper for i in active])
+    return np.tile(lo, layout.n_control), np.tile(hi, layout.n_control)
+
+
+def name_cost_terms(terms, params):
+    """Give each cost term a name (its own, else its kind, numbered when repeated) and
+    declare its weight and normaliser as NLP parameters `cost_weight:<name>` (default
+    the file's weight) and `cost_scale:<name>` (default 1): a weighted sum of objectives
+    changes by parameters only (a Pareto study reuses one build)."""
+    cost = [t for t in terms if t.mode == "cost"]
+    kinds = [t.kind for t in cost]
+    for k, t in enumerate(cost):
+        if t.name is None:
+            t.name = t.kind if kinds.count(t.kind) == 1 else f"{t.kind}_{kinds[:k].count(t.kind) + 1}"
+    names = [t.name for t in cost]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise ValueError(f"cost terms named more than once: {dup}")
+    for t in cost:
+        params.add(f"cost_weight:{t.name}", t.weight)
+        params.add(f"cost_scale:{t.name}", 1.0)
+
+
+def assemble_groups(body, layout, phases, terms, trc, params, closed_end):
+    """Node groups of a whole-body problem over `layout`: per phase, its path terms at the
+    constraint points (knots, `between` points per knot interval, the phase bounds and
+    `phase_points` inside each phase; contact rows as touch-down then hold), its cost terms
+    at the Gauss points, and each endpoint term (and cost term with `at`) at its times.
+    A phase holds [start, end); with `closed_end` the last one holds u = 1 too (a task
+    without a mirror condition at T)."""
+    name_cost_terms(terms, params)
+    n_p = params.size
     spline = layout.spline
+    T = layout.duration
     cgrid = spline.constraint_grid(int(trc["between"]))
     bnds = sorted({0.0, 1.0, *[ph.start for ph in phases], *[ph.end for ph in phases]})
     # `phase_points` equally spaced points inside every phase as well, so that a short
@@ -316,14 +374,14 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     inner = [ph.start + (ph.end - ph.start) * (j + 1) / (k_in + 1) for ph in phases for j in range(k_in)]
     cgrid = np.unique(np.round(np.concatenate([cgrid, bnds, inner]), 12))
     ug, wg = spline.gauss_grid(int(trc["gauss"]))
-    n_p = params.size
     groups_out = []
 
-    def phase_path_nodes(i, ph):
+    def phase_path_nodes(ph):
         # half-open [start, end): a node at a contact switch belongs to the new phase
-        # (whose rows describe the new contact without redundancy); u = 1 is the mirror
-        # of u = 0 by symmetry, so it carries no rows of its own
-        return cgrid[(cgrid >= ph.start) & (cgrid < ph.end)]
+        # (whose rows describe the new contact without redundancy); in walking u = 1 is
+        # the mirror of u = 0 by symmetry, so it carries no rows of its own
+        last = closed_end and ph is phases[-1]
+        return cgrid[(cgrid >= ph.start) & ((cgrid <= ph.end) if last else (cgrid < ph.end))]
 
     def phase_of(u):
         for ph in phases:
@@ -331,16 +389,16 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
                 return ph
         return phases[-1]
 
-    na = len(active)
-    for i, ph in enumerate(phases):
-        # path terms at the constraint points (knots and between); with
-        # `dynamic_constraints: quadrature` the ones reading the dynamics go to the
-        # quadrature points instead, where the cost computes the dynamics anyway
-        at_quad = trc.get("dynamic_constraints", "grid") == "quadrature"
+    na = len(body.active)
+    at_quad = trc.get("dynamic_constraints", "grid") == "quadrature"
+    for ph in phases:
+        # path terms at the constraint points; with `dynamic_constraints: quadrature` the
+        # ones reading the dynamics go to the quadrature points instead, where the cost
+        # computes the dynamics anyway
         path = [t for t in terms if t.mode == "path" and not (at_quad and t.needs_dynamics) and t.applies_to(ph)]
         contact = [t for t in path if t.kind == "contact"]
         path = [t for t in path if t.kind != "contact"]
-        nodes = phase_path_nodes(i, ph)
+        nodes = phase_path_nodes(ph)
         if nodes.size and (path or contact):
             # the first node: touch-down rows with the other path terms; the later ones
             groups_out.append(_group(f"path_{ph.name}_first", body, contact + path, [], ph, nodes[:1, None], np.zeros(1), n_p, na))
@@ -362,19 +420,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
             ph = phase_of(us[0, 0])
             con, cost = ([t], []) if t.mode == "endpoint" else ([], [t])
             groups_out.append(_group(f"{t.kind}_{k}", body, con, cost, ph, us, np.ones(1), n_p, na))
-
-    # variable bounds: joint limits on the control points (the spline stays in their hull)
-    lo = np.array([model.joints[i].neutral if names[i] in frozen else model.joints[i].lower for i in active])
-    hi = np.array([model.joints[i].neutral if names[i] in frozen else model.joints[i].upper for i in active])
-    lbx = np.tile(lo, layout.n_control)
-    ubx = np.tile(hi, layout.n_control)
-    opts = {f"ipopt.{k}": v for k, v in case.get("ipopt", {}).items()}
-    nlp = AssembledNLP(layout, groups_out, n_p, lbx, ubx, options=opts, progress=progress)
-    setup = WholeBodySetup(task, case, model, body, layout, phases + [heel_strike_phase(model, phases, jacs)], params, nlp, terms, gait,
-                           case.get("initial", {}),
-                           params.pack(), 0.0, None if data_dir is None else Path(data_dir))
-    setup.build_s = time.perf_counter() - t_build
-    return setup
+    return groups_out
 
 
 def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
@@ -399,7 +445,8 @@ def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
         w = p[0] / p[1]  # objective_weight / objective_scale
         for t in cost_terms:
             v = (t.value(nodes) - t.target()) / t.normaliser()
-            c = c + w * t.weight * ca.sumsqr(v)
+            wt = nodes[0].param(f"cost_weight:{t.name}") / nodes[0].param(f"cost_scale:{t.name}")
+            c = c + w * wt * ca.sumsqr(v)
     g = ca.vertcat(*rows) if rows else ca.SX(0, 1)
     fun = ca.Function(name, [y, p], [g, c], ["y", "p"], ["g", "c"], {"cse": True})
     lb = np.concatenate(lbs) if lbs else np.zeros(0)

@@ -17,7 +17,7 @@ import pandas as pd
 
 from predyn.dynamics import ground
 from predyn.predict.evaluation import NodeData
-from predyn.tasks.wholebody import G, initial_guess, map_named, named_trajectory
+from predyn.tasks.wholebody import G, map_named, named_trajectory
 
 
 def stage_options(setup, stage):
@@ -32,7 +32,7 @@ def solve_stages(setup, params=None, progress=None, start=None):
     progress = progress or (lambda m: None)
     nlp, P = setup.nlp, setup.params
     params = dict(params or {})
-    x0 = setup.layout.pack(initial_guess(setup)) if start is None else map_named(setup, start)
+    x0 = setup.layout.pack(setup.initial_guess()) if start is None else map_named(setup, start)
     p_feas = P.pack({**params, "objective_weight": 0.0})
     t0 = time.perf_counter()
     feas = nlp.solve(x0, p_feas, "feasible", stage_options(setup, "feasible"))
@@ -48,6 +48,8 @@ def solve_stages(setup, params=None, progress=None, start=None):
         return out
     named = named_trajectory(setup, feas["x"])
     x1 = map_named(setup, named)
+    if setup.case.get("normalise_objectives", False):
+        params = {**cost_scales(setup, x1, params), **params}
     p_one = P.pack({**params, "objective_weight": 1.0})
     j0 = float(nlp.fg(x1, p_one)[0])
     p_opt = P.pack({**params, "objective_weight": 1.0, "objective_scale": max(abs(j0), 1e-9)})
@@ -59,6 +61,30 @@ def solve_stages(setup, params=None, progress=None, start=None):
     opt["p"] = p_opt
     out.append(("optimal", opt))
     return out
+
+
+def cost_terms(setup):
+    return [t for t in setup.terms if t.mode == "cost"]
+
+
+def term_costs(setup, x, params=None):
+    """{cost term name: its value at x} (each term alone, weight 1, unscaled)."""
+    names = [t.name for t in cost_terms(setup)]
+    base = {k: v for k, v in dict(params or {}).items() if not k.startswith(("cost_weight:", "cost_scale:"))}
+    out = {}
+    for n in names:
+        p = setup.params.pack({**base, "objective_weight": 1.0, **{f"cost_weight:{m}": float(m == n) for m in names},
+                               **{f"cost_scale:{m}": 1.0 for m in names}})
+        out[n] = float(setup.nlp.fg(x, p)[0])
+    return out
+
+
+def cost_scales(setup, x, params=None):
+    """The normalisation N(f) = f / f(x) of each cost term at a reference point x (the
+    feasible solution): {'cost_scale:<name>': value}. A weighted sum of normalised terms
+    compares objectives of different units (book eq. 8.19, after Marler and Arora 2005's
+    normalisation by a reference value)."""
+    return {f"cost_scale:{n}": max(v, 1e-12) for n, v in term_costs(setup, x, params).items()}
 
 
 # -- evaluation on the profile grid -----------------------------------------------------
@@ -151,8 +177,7 @@ def summary_rows(setup, stages, ev_by_stage):
             "iterations": int(r["iterations"]), "wall_s": float(r["wall_s"]), "n_variables": setup.nlp.n_variables,
             "n_constraints": setup.nlp.n_constraints, "max_violation": float(r["max_violation"]),
             "worst_constraint": r["worst_constraint"], "build_s": float(setup.build_s), "solve_s": float(r["solve_s"]),
-            "peak_tau_Nm": peak, "body_mass_kg": setup.body.mass, "speed_m_s": float(setup.gait["speed_m_s"]),
-            "step_length_m": float(setup.gait["step_length_m"]), "n_active_dofs": len(setup.body.active),
+            "peak_tau_Nm": peak, "body_mass_kg": setup.body.mass, **setup.summary_columns, "n_active_dofs": len(setup.body.active),
             "max_virtual_residual_rel": float(np.max(np.abs(ev["tau"][setup.body.virtual])) / (bw * _leg_length(setup)))
             if ok and ev is not None else float("nan"),
             "objective_terms": "constant" if stage == "feasible" else "+".join(f"{t.weight:g}*{t.kind}" for t in setup.terms if t.mode == "cost"),

@@ -1,0 +1,108 @@
+task: lifting
+kind: lifting
+description: >
+  Lifting a box from a low to a high placement with the 55-DOF model (book ch. 8): both
+  feet flat and held in place, the box a rigid body carried by the hands, static start
+  and end, hands on the handles at both ends with the palm normal along the box's width
+  and the knuckle line along the handle, constant hand distance, the vision cone, box-body
+  collision avoidance, joint and torque limits, the ZMP inside the support polygon, the
+  ground reactions from the two-step algorithm. Feasibility first from a guess (J =
+  constant), then w1 N(effort) + w2 N(stability) (book eq. 8.19), N = each objective
+  divided by its value at the feasible solution.
+source: "Xiang, Arora, Abdel-Malek (2019), ch. 8 (8.3-8.7, Table 8.1); FORMULATION.md sec. 10"
+model: config/models/wholebody.yaml
+# the toes are held flat on the ground with the feet, so they are frozen (53 active DOFs)
+freeze: ["toe_*"]
+box:
+  # book Table 8.1: 9.0 kg, 0.525 x 0.365 x 0.370 m (w x h x d); d1 0.490, h1 0.365,
+  # d2 0.460, h2 1.370 m, T 1.2 s. The book does not say which point of the box h and d
+  # locate; here: the box centre (handles on the side faces at the centre's height), h
+  # above the ground and d in front of the ankles' midpoint.
+  mass_kg: 9.0
+  size_m: {width: 0.525, height: 0.365, depth: 0.370}
+  start: {height_m: 0.365, distance_m: 0.49}
+  end: {height_m: 1.37, distance_m: 0.46}
+  source: "Xiang et al. (2019) Table 8.1"
+duration_s: 1.2
+feet:
+  # the sole's corners on the ground (the toes are frozen flat); the neutral stance
+  # (ankles 0.176 m apart, feet parallel): the book's d and theta are not given in Table 8.1
+  points: [heel_med_r, heel_lat_r, ball_med_r, ball_lat_r, heel_med_l, heel_lat_l, ball_med_l, ball_lat_l]
+  angle_deg: 0.0
+torque_limits_Nm:
+  # hip, knee, ankle: Anderson et al. (2007) peak isometric strength c1 m g h of the
+  # 18-25 y male mean (config/strength/anderson2007_table3.csv), larger of the two
+  # directions, for 78 kg, 1.75 m: hip 0.161, knee 0.163, ankle 0.095 x 1339 N m.
+  "hip_flexion_*": 216.0
+  "knee_flexion_*": 218.0
+  "ankle_dorsiflexion_*": 127.0
+  # no cited table for the others: assumed bounds of the order of published peak
+  # strengths (trunk extension above 200 N m in adult men), so that they normalise the
+  # effort and bound it, not fit data
+  "hip_*": 150.0
+  "ankle_inversion_*": 60.0
+  "spine*_flexion": 250.0
+  "spine*": 150.0
+  "neck*": 30.0
+  "clavicle_*": 60.0
+  "shoulder_*": 80.0
+  "elbow_*": 60.0
+  "forearm_*": 20.0
+  "wrist_*": 20.0
+  default: 30.0
+transcription: {control_points: 8, between: 0, gauss: 2, phase_points: 3}
+normalise_objectives: true
+terms:
+  # objectives: dynamic effort (eq. 7.26, normalised by the torque limits) and stability
+  # (book eq. 8.19: the integral of the squared distances of the ZMP to the edges of the
+  # support polygon, least at its centre); weights w1, w2 are NLP parameters
+  # cost_weight:effort, cost_weight:stability
+  - {type: joint_torques, mode: cost, normalise: true, name: effort, weight: 0.1}
+  - {type: zmp_support, mode: cost, name: stability, weight: 0.9}
+  - {type: joint_torques, mode: path}
+  - {type: point_position, mode: path, targets: feet, tolerance_m: 0.001}  # feet held within 1 mm
+  - {type: zmp_support, mode: path, min_margin_m: 0.01}
+  - {type: friction, mode: path, mu: 0.6, min_vertical_bw: 0.0}
+  - {type: rest, mode: endpoint, at: start}
+  - {type: rest, mode: endpoint, at: end}
+  - {type: hand_grip, mode: endpoint, at: start, box_at: start}
+  - {type: hand_grip, mode: endpoint, at: end, box_at: end}
+  - {type: hand_distance, mode: path, tolerance_m: 0.001}
+  - {type: vision, mode: path, max_angle_deg: 50.0}  # the book gives no cone; 50 deg half-angle assumed
+  - type: box_clearance
+    mode: path
+    spheres:  # radii (m) of the segments' cross-sections, assumed
+      - {name: ankle_r, points: [ankle_r], radius_m: 0.05}
+      - {name: ankle_l, points: [ankle_l], radius_m: 0.05}
+      - {name: shank_r, points: [knee_r, ankle_r], radius_m: 0.055}
+      - {name: shank_l, points: [knee_l, ankle_l], radius_m: 0.055}
+      - {name: knee_r, points: [knee_r], radius_m: 0.06}
+      - {name: knee_l, points: [knee_l], radius_m: 0.06}
+      - {name: thigh_r, points: [hip_r, knee_r], radius_m: 0.075}
+      - {name: thigh_l, points: [hip_l, knee_l], radius_m: 0.075}
+      - {name: hip_r, points: [hip_r], radius_m: 0.09}
+      - {name: hip_l, points: [hip_l], radius_m: 0.09}
+      - {name: chest, points: [sternum], radius_m: 0.03}
+      - {name: neck, points: [neck_lower], radius_m: 0.06}
+initial:
+  # degrees (m for translations): from a crouch over the box to standing with the box
+  # held in front of the chest
+  ramp:
+    pelvis_ty: [-0.12, 0.0]
+    pelvis_tx: [-0.08, 0.0]
+    pelvis_tilt: [-30.0, 0.0]
+    "hip_flexion_*": [70.0, 0.0]
+    "knee_flexion_*": [60.0, 0.0]
+    "ankle_dorsiflexion_*": [20.0, 0.0]
+    "spine*_flexion": [8.0, 0.0]
+    "shoulder_flexion_*": [40.0, 60.0]
+    "shoulder_abduction_*": [10.0, 10.0]
+    "elbow_flexion_*": [10.0, 100.0]
+ipopt: {max_iter: 500}
+ipopt_feasible: {}
+ipopt_optimal: {mu_init: 1.0e-3, bound_push: 1.0e-6, bound_frac: 1.0e-6, perturb_always_cd: "yes", constr_viol_tol: 1.0e-10}
+output: {profile_points: 101}
+cases:
+  - {name: box_9kg, description: "book Table 8.1, w1 = 0.1, w2 = 0.9"}
+  - {name: effort, description: "dynamic effort only (w1 = 1)", weights: {effort: 1.0, stability: 0.0}}
+  - {name: stability, description: "stability only (w1 = 0)", weights: {effort: 0.0, stability: 1.0}}

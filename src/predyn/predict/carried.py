@@ -1,0 +1,143 @@
+"""A box carried by both hands (book ch. 8, FORMULATION sec. 10): a rigid body with its own
+mass and inertia whose pose follows the hands, and the reaction it puts on them.
+
+Box frame: origin at the box's centre; x along its depth (the handles' direction: forward
+when the box stands level in front of the body), y up its height, z across its width
+(right). The handles are on the two side faces at the centre's height, so the box centre
+is the midpoint of the two hand points, the hand distance is the box's width and the box's
+z axis is the line from the left hand to the right one. The box is carried upright (its y
+axis the vertical made orthogonal to z: no pitch about its width axis), since the palms on
+its side faces can turn against it about their normals: a rigid grasp would need ~90 deg
+of wrist motion between a box at the floor (arms hanging) and one at the chest (forearms
+forward), beyond the wrists' range (measured: the start or the end posture is infeasible
+with a rigid grasp). The hands' axes are fixed vectors of their frames from the neutral
+posture (palms medial, fingers down).
+
+The box's motion needs the force F = m (a_c - g) and the moment about its centre
+M = I_w alpha + omega x I_w omega (I_w = R I_box R^T); the hands supply them in equal
+shares, so each hand carries the load -F/2 at its point and the free moment -M/2 (the
+shares' moments about the centre cancel because the centre is the hands' midpoint). How
+two hands share a load held between them is statically indeterminate; equal shares are
+the symmetric choice of a symmetric lift.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+
+def box_inertia(mass, size):
+    """(3, 3) inertia (kg m^2) about the centre of a solid box, box frame; size (depth x,
+    height y, width z) in m."""
+    d, h, w = (float(v) for v in size)
+    m = float(mass)
+    return np.diag([m * (h * h + w * w) / 12.0, m * (d * d + w * w) / 12.0, m * (d * d + h * h) / 12.0])
+
+
+def _box_rotation(ph_r, ph_l):
+    """Box-to-global rotation (3, 3) from the two hand points: z along the hand line
+    (left to right hand), y the vertical made orthogonal to it, x = y x z."""
+    z = (ph_r - ph_l) / ca.norm_2(ph_r - ph_l)
+    up = ca.DM([0.0, 1.0, 0.0])
+    y = up - ca.dot(up, z) * z
+    y = y / ca.norm_2(y)
+    return ca.horzcat(ca.cross(y, z), y, z)
+
+
+def _angular_function(dyn, k_r, k_l):
+    """Function (q, qd, qdd) -> (omega, alpha) (global) of the box: omega from
+    skew(omega) = dR/dt R^T, alpha its time derivative (k_r, k_l: the hand points' columns
+    in dyn.points)."""
+    n = dyn.model.ndof
+    q, qd, qdd = (ca.SX.sym(s, n) for s in ("q", "qd", "qdd"))
+    pos = dyn.points(q, ca.SX.zeros(n), ca.SX.zeros(n))[0]
+    r = _box_rotation(pos[:, k_r], pos[:, k_l])
+    rd = ca.reshape(ca.jtimes(ca.vec(r), q, qd), 3, 3)
+    w = ca.mtimes(rd, r.T)
+    omega = ca.vertcat(w[2, 1], w[0, 2], w[1, 0])
+    alpha = ca.jtimes(omega, q, qd) + ca.jtimes(omega, qd, qdd)
+    return ca.Function("box_angular", [q, qd, qdd], [omega, alpha], ["q", "qd", "qdd"], ["omega", "alpha"])
+
+
+@dataclass(frozen=True)
+class CarriedBox:
+    """mass (kg); size (depth, height, width) m; the model's hand points and the right
+    hand's frame (joint index) with its palm normal and tangent in that frame; gravity (3,)
+    m/s^2 global."""
+
+    mass: float
+    size: tuple
+    hand_r: str
+    hand_l: str
+    frame_r: int
+    frame_l: int
+    axes_local: dict  # side -> (palm normal (3,), tangent (3,)) in that hand's frame
+    gravity: tuple
+    angular: object = field(default=None, compare=False, repr=False)  # Function (q, qd, qdd) -> (omega, alpha)
+
+    @classmethod
+    def for_model(cls, model, dyn, mass, size, hand_r="hand_r", hand_l="hand_l"):
+        """The box held by the model's hand points, the hand axes from the neutral posture
+        (palms medial: the right one to -z, the left one to +z; fingers down)."""
+        frames = {"r": model.point(hand_r).frame, "l": model.point(hand_l).frame}
+        rots = np.asarray(dyn.frames(model.neutral)[1])
+        axes = {}
+        for side, medial in (("r", -1.0), ("l", 1.0)):
+            rot = rots[:, frames[side]].reshape(3, 3, order="F")
+            axes[side] = (tuple(rot.T @ np.array([0.0, 0.0, medial])), tuple(rot.T @ np.array([0.0, -1.0, 0.0])))
+        return cls(float(mass), tuple(float(v) for v in size), hand_r, hand_l, frames["r"], frames["l"], axes,
+                   tuple(float(g) for g in model.gravity), _angular_function(dyn, *[[p.name for p in model.points].index(h) for h in (hand_r, hand_l)]))
+
+    @property
+    def width(self):
+        return self.size[2]
+
+    @property
+    def inertia(self):
+        return box_inertia(self.mass, self.size)
+
+    # -- at a node -------------------------------------------------------------------------
+    def pose(self, d):
+        """(centre (3,), rotation (3, 3) box to global) at node d (NodeData)."""
+        def compute():
+            p_r, p_l = d.position(self.hand_r), d.position(self.hand_l)
+            return 0.5 * (p_r + p_l), _box_rotation(p_r, p_l)
+        return d.memo("box_pose", compute)
+
+    def hand_axes(self, d, side):
+        """(normal, tangent) of one hand at node d, global unit vectors: the palm normal
+        (pointing at the box when held) and the fingers' direction. The left hand's are the
+        right hand's mirrored (the left palm's normal points right)."""
+        r = d.rotation(self.frame_r if side == "r" else self.frame_l)
+        n_loc, t_loc = self.axes_local[side]
+        return ca.mtimes(r, ca.DM(n_loc)), ca.mtimes(r, ca.DM(t_loc))
+
+    def _angular(self, d):
+        """(omega, alpha) of the right hand frame (= of the box), global rad/s, rad/s^2."""
+        return d.memo("box_angular", lambda: self.angular(d.q, d.qd, d.qdd))
+
+    def wrench(self, d):
+        """(F, M): force (N) and moment about the centre (N m) the hands apply to the box."""
+        def compute():
+            a_c = 0.5 * (d.acceleration(self.hand_r) + d.acceleration(self.hand_l))
+            F = self.mass * (a_c - ca.DM(self.gravity))
+            _, rot = self.pose(d)
+            omega, alpha = self._angular(d)
+            i_w = ca.mtimes(rot, ca.mtimes(ca.DM(self.inertia), rot.T))
+            M = ca.mtimes(i_w, alpha) + ca.cross(omega, ca.mtimes(i_w, omega))
+            return F, M
+        return d.memo("box_wrench", compute)
+
+    def hand_load(self, d):
+        """The box's reaction on one hand (equal shares): (force (3,), free moment (3,))."""
+        F, M = self.wrench(d)
+        return -0.5 * F, -0.5 * M
+
+    def corners(self, centre, rot):
+        """(3, 8) global corners (numeric) of the box at a pose."""
+        half = 0.5 * np.asarray(self.size)
+        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float).T
+        return np.asarray(centre, float).reshape(3, 1) + np.asarray(rot, float) @ (signs * half[:, None])

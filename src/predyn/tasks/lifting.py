@@ -1,0 +1,271 @@
+"""Box lifting with the whole-body model (book ch. 8, FORMULATION sec. 10): a task file
+(schema `lifting_task.schema.yaml`) becomes one phase with both feet flat and held in
+place, a box carried by the hands (predyn.predict.carried.CarriedBox, its reaction on the
+hands an external load of the dynamics), the terms of the catalogue and an AssembledNLP
+over the spline layout of the active DOFs; solved as feasibility then optimal like walking
+(predyn.tasks.wholebody_run.solve_stages).
+
+Coordinates: X forward, Y up, Z right; the origin on the ground below the midpoint of the
+ankles in the neutral stance. A box placement (h, d) puts the box centre h above the
+ground and d in front of that origin, level, in the sagittal plane.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from predyn.dynamics import ExternalLoad, make_dynamics
+from predyn.dynamics import ground
+from predyn.errors import InputError
+from predyn.model import load_model
+from predyn.predict.assembled import AssembledNLP, Layout
+from predyn.predict.carried import CarriedBox
+from predyn.predict.evaluation import Body, Parameters, independent_rows, point_jacobians
+from predyn.predict.terms import TermContext, glob_match, term_from_spec, term_schema
+from predyn.schemas import read_yaml, validate
+from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, _merge, _neutral_points, _per_dof, _phase, _support,
+                                    assemble_groups, control_point_bounds)
+
+CASE_KEYS = ("body", "box", "feet", "duration_s", "transcription", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal",
+             "normalise_objectives", "weights")
+
+
+def load_lifting_task(path):
+    path = Path(path)
+    data = read_yaml(path)
+    validate(data, "lifting_task", path)
+    cases = {}
+    for k, c in enumerate(data["cases"]):
+        if c["name"] in cases:
+            raise InputError(path, f"cases.{k}.name", "a case name used once", c["name"])
+        case = _merge({key: data[key] for key in CASE_KEYS if key in data}, {key: v for key, v in c.items() if key != "name"})
+        case["name"] = c["name"]
+        _check_terms(case["terms"], path, f"cases.{k}")
+        cases[c["name"]] = case
+    return WholeBodyTask(path, data, cases)
+
+
+def _check_terms(terms, path, where):
+    """Each term entry against its own type's schema (predyn.predict.terms.term_schema)."""
+    schema = term_schema()
+    for k, spec in enumerate(terms):
+        validate(spec, schema, path, prefix=f"{where}.terms.{k}")
+
+
+def is_lifting_task(path):
+    try:
+        return read_yaml(path).get("kind") == "lifting"
+    except Exception:  # noqa: BLE001 - not ours to judge here
+        return False
+
+
+@dataclass
+class LiftingSetup(WholeBodySetup):
+    box: CarriedBox | None = None
+    box_positions: dict | None = None  # 'start' / 'end' -> (3,) box centre, m
+
+    @property
+    def summary_columns(self):
+        return {"box_mass_kg": self.box.mass, "duration_s": self.layout.duration,
+                "box_start_height_m": float(self.box_positions["start"][1]), "box_end_height_m": float(self.box_positions["end"][1])}
+
+    def initial_guess(self):
+        return lifting_initial_guess(self)
+
+
+def _model(task, case, root):
+    """The task's model file, or the whole-body model scaled to the case's `body`."""
+    if "body" in case:
+        from predyn.model.anthropometry import whole_body_model
+        from predyn.model.skeleton import model_from_dict
+
+        b = case["body"]
+        return model_from_dict(whole_body_model(float(b["stature_m"]), float(b["mass_kg"]), b.get("sex", "male")),
+                               file=f"{task.path} (body {b})")
+    return load_model(Path(root) / task.data["model"])
+
+
+def _box_position(place, name, path):
+    h, d = float(place["height_m"]), float(place["distance_m"])
+    if h <= 0:
+        raise InputError(path, f"box.{name}.height_m", "a height above the ground (> 0 m)", h)
+    return np.array([d, h, float(place.get("lateral_m", 0.0))])
+
+
+def foot_targets(model, npos, points, distance_m=None, angle_deg=0.0):
+    """Global targets (m) of the feet's contact points: the neutral stance, each foot
+    turned out by angle_deg about the vertical through its ankle and moved sideways so
+    the ankles are distance_m apart (default: the neutral stance width)."""
+    out = {}
+    for side, sign in (("r", 1.0), ("l", -1.0)):
+        ankle = npos[f"ankle_{side}"]
+        half = 0.5 * distance_m if distance_m is not None else abs(ankle[2])
+        # toe-out: forward (+x) turns towards the foot's own side (+z right, -z left)
+        c, s = np.cos(np.deg2rad(angle_deg) * sign), np.sin(np.deg2rad(angle_deg) * sign)
+        for p in points:
+            if not p.endswith("_" + side):
+                continue
+            rel = npos[p] - ankle
+            out[p] = np.array([ankle[0] + c * rel[0] - s * rel[2], npos[p][1], sign * half + s * rel[0] + c * rel[2]])
+    return out
+
+
+def build_lifting_case(task, case_name, root=".", progress=None, overrides=None, data_dir=None):
+    """Build the AssembledNLP of one lifting case (task: WholeBodyTask from
+    load_lifting_task, or a path)."""
+    t_build = time.perf_counter()
+    task = task if isinstance(task, WholeBodyTask) else load_lifting_task(task)
+    case = _merge(task.case(case_name), overrides or {})
+    data, path = task.data, task.path
+    model = _model(task, case, root)
+    T = float(case["duration_s"])
+    names = model.dof_names
+    frozen = set(glob_match(names, data.get("freeze", [])))
+    active = [i for i, n in enumerate(names) if n not in frozen and model.joints[i].upper > model.joints[i].lower]
+    params = Parameters()
+    params.add("objective_weight", 1.0)
+    params.add("objective_scale", 1.0)
+
+    bx = case["box"]
+    size = (float(bx["size_m"]["depth"]), float(bx["size_m"]["height"]), float(bx["size_m"]["width"]))
+    dyn0 = make_dynamics(model, [], formulation="spatial")
+    box = CarriedBox.for_model(model, dyn0, float(bx["mass_kg"]), size)
+    positions = {w: _box_position(bx[w], w, path) for w in ("start", "end")}
+    # the box's reaction on each hand, at the hand point, computed from the node's motion
+    loads = [ExternalLoad(f"box_{s}", model.point(p).frame, model.point(p).position) for s, p in (("r", box.hand_r), ("l", box.hand_l))]
+    dyn = make_dynamics(model, loads, formulation="spatial")
+    load_models = {"box_r": box.hand_load, "box_l": box.hand_load}
+    body = Body(model, dyn, active, model.neutral, params, [ld.name for ld in loads], load_models)
+    npos = _neutral_points(model, dyn)
+
+    feet = case["feet"]
+    foot_points = feet["points"]
+    targets = foot_targets(model, npos, foot_points, feet.get("distance_m"), float(feet.get("angle_deg", 0.0)))
+    q_generic = model.neutral + 0.05 * np.random.default_rng(0).standard_normal(model.ndof)
+    jacs = point_jacobians(dyn, active, q_generic, foot_points)
+    supports = [_support(model, s, [p for p in foot_points if p.endswith("_" + s)]) for s in ("l", "r")]
+    phase = _phase("stance", 0.0, 1.0, supports, jacs)
+    keep = independent_rows({(p, c): jacs[p][c] for p in foot_points for c in (0, 1, 2)})
+    per_point_axes = {p: [c for (q, c) in keep if q == p] for p in foot_points}
+    hull = _hull_order(targets)
+
+    act_names = [names[i] for i in active]
+    actuated_names = [names[i] for i in body.actuated]
+    tl = _per_dof(data["torque_limits_Nm"], actuated_names, None, "torque_limits_Nm", path)
+    ctx_task = {"polygon_order": {"stance": hull}, "box": box, "box_positions": positions}
+    ctx = TermContext(model, body, params, ctx_task, str(path), actuated_names, tl)
+    terms = []
+    weights = dict(case.get("weights", {}))
+    named = {s.get("name") for s in case["terms"] if s.get("mode") == "cost"}
+    if set(weights) - named:
+        raise InputError(path, f"cases.{case['name']}.weights", f"names of cost terms ({sorted(n for n in named if n)})", sorted(set(weights) - named))
+    for k, spec in enumerate(case["terms"]):
+        spec = dict(spec)
+        if spec.get("mode") == "cost" and spec.get("name") in weights:
+            spec["weight"] = float(weights[spec["name"]])
+        if spec["type"] == "point_position" and spec.get("targets") == "feet":
+            spec["targets"] = {p: v.tolist() for p, v in targets.items()}
+            spec["per_point_axes"] = per_point_axes
+        try:
+            terms.append(term_from_spec(spec, ctx))
+        except (ValueError, KeyError) as err:
+            raise InputError(path, f"cases.{case['name']}.terms.{k}", str(err), spec.get("type")) from None
+
+    trc = case["transcription"]
+    layout = Layout(tuple(act_names), int(trc["control_points"]), T)
+    groups = assemble_groups(body, layout, [phase], terms, trc, params, closed_end=True)
+    lbx, ubx = control_point_bounds(model, active, frozen, layout)
+    opts = {f"ipopt.{k}": v for k, v in case.get("ipopt", {}).items()}
+    nlp = AssembledNLP(layout, groups, params.size, lbx, ubx, options=opts, progress=progress)
+    setup = LiftingSetup(task, case, model, body, layout, [phase], params, nlp, terms, {}, case.get("initial", {}), params.pack(), 0.0,
+                         None if data_dir is None else Path(data_dir), box=box, box_positions=positions)
+    setup.build_s = time.perf_counter() - t_build
+    return setup
+
+
+def _hull_order(targets):
+    """The support polygon of both feet: the convex hull of the contact points' targets
+    (x, z), counter-clockwise seen from above, as point names."""
+    from scipy.spatial import ConvexHull
+
+    names = list(targets)
+    xz = np.array([[targets[n][0], targets[n][2]] for n in names])
+    hull = [names[i] for i in ConvexHull(xz).vertices]
+    order = ground.order_counter_clockwise([(targets[n][0], targets[n][2]) for n in hull])
+    return [hull[i] for i in order]
+
+
+# -- initial guess ----------------------------------------------------------------------
+def lifting_initial_guess(setup):
+    """Named trajectory {'P': (n_a, M)}: the neutral posture plus the task's ramps (from
+    the start value to the end value over the lift) and sin(pi u) bumps, in degrees (m for
+    translations), clipped to the joint limits."""
+    lay, model = setup.layout, setup.model
+    names = list(lay.dof_names)
+    M = lay.n_control
+    P = np.tile(np.array([model.joints[model.joint_index(n)].neutral for n in names])[:, None], (1, M))
+    s = np.linspace(0.0, 1.0, M)
+    ini = setup.initial
+    for kind in ("ramp", "bump"):
+        for pattern, v in ini.get(kind, {}).items():
+            hits = glob_match(names, [pattern])
+            if not hits:
+                raise InputError(setup.task.path, f"initial.{kind}.{pattern}", f"a pattern matching active DOFs ({names})")
+            for n in hits:
+                scale = np.pi / 180.0 if model.joints[model.joint_index(n)].revolute else 1.0
+                shape = (v[0] + (v[1] - v[0]) * s) if kind == "ramp" else v * np.sin(np.pi * s)
+                P[names.index(n)] = P[names.index(n)] + scale * np.asarray(shape)
+    lb = setup.nlp.lbx[: P.size].reshape(P.shape, order="F")
+    ub = setup.nlp.ubx[: P.size].reshape(P.shape, order="F")
+    P = np.clip(P, lb, ub)
+    if ini.get("static_ends", True):
+        # the start and end postures solved as static problems (below), joined by a smooth
+        # blend with zero slope at both ends (the rest conditions)
+        q0 = static_posture(setup, 0.0, P[:, 0], lb[:, 0], ub[:, 0])
+        q1 = static_posture(setup, 1.0, P[:, -1], lb[:, -1], ub[:, -1])
+        blend = np.clip((np.linspace(0.0, 1.0, M) - 1.0 / (M - 1)) / (1.0 - 2.0 / (M - 1)), 0.0, 1.0)
+        blend = blend * blend * (3.0 - 2.0 * blend)
+        P = q0[:, None] + (q1 - q0)[:, None] * blend[None, :]
+    return {"P": P}
+
+
+def static_posture(setup, u, guess, lb, ub, progress=None):
+    """The posture (n_a,) nearest `guess` (rad, m) that satisfies, at rest, every path term
+    and every endpoint term at time u (0 or 1) of the lift: the feet in place, the hands
+    on the box at its placement, the ZMP (then the COM's projection) inside the polygon,
+    torque limits with the box's weight. A small NLP over the active joint values, solved
+    by IPOPT with the exact Hessian; a failed solve returns its iterate (the feasibility
+    stage starts from it all the same)."""
+    import casadi as ca
+
+    from predyn.predict.evaluation import NodeData
+
+    body, na = setup.body, len(setup.body.active)
+    q = ca.SX.sym("q", na)
+    y = ca.vertcat(q, ca.SX.zeros(2 * na))
+    d = NodeData(body, y, ca.DM(setup.p_default), setup.phases[0])
+    named = {"start": 0.0, "end": 1.0}
+    rows, lo, hi = [], [], []
+    for t in setup.terms:
+        at = [named.get(a, a) for a in t.at] if t.at else None
+        if t.mode == "path" or (t.mode == "endpoint" and at is not None and len(at) == 1 and abs(at[0] - u) < 1e-12):
+            if t.kind in ("rest", "contact"):
+                continue
+            v, a, b, _ = t.rows([d])
+            rows.append(v)
+            lo.append(a)
+            hi.append(b)
+    g = ca.vertcat(*rows)
+    w = 1.0 / np.maximum(ub - lb, 1e-3) ** 2  # distance in units of each joint's range
+    f = ca.sumsqr(ca.sqrt(ca.DM(w)) * (q - ca.DM(guess)))
+    opts = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False, "ipopt.max_iter": 300, "ipopt.tol": 1e-8}
+    solver = ca.nlpsol("static_posture", "ipopt", {"x": q, "f": f, "g": g}, opts)
+    res = solver(x0=np.clip(guess, lb, ub), lbx=lb, ubx=ub, lbg=np.concatenate(lo), ubg=np.concatenate(hi))
+    if setup.nlp.progress:
+        setup.nlp.progress(f"static posture at u = {u:g}: {solver.stats()['return_status']} ({solver.stats()['iter_count']} iterations)")
+    return np.asarray(res["x"]).ravel()
+
