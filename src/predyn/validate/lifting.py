@@ -138,15 +138,15 @@ TABLE_UNITS = {
 
 
 def table_units(table):
-    """Units of the columns of `table` (TABLE_UNITS; E_<trial> deg^2, measured_bw_<trial> BW,
-    <trial>_deg deg)."""
+    """Units of the columns of `table` (TABLE_UNITS; E_<trial>, E_sum_<trial> deg^2;
+    measured_bw_<trial>, grf_*_bw BW; <trial>_deg deg)."""
     out = {}
     for c in table.columns:
         if c in TABLE_UNITS:
             out[c] = TABLE_UNITS[c]
         elif c.startswith("E_"):
             out[c] = "deg^2"
-        elif c.endswith("_bw"):
+        elif c.endswith("_bw") or c.startswith("measured_bw_"):
             out[c] = "BW"
         elif c.endswith("_deg"):
             out[c] = "deg"
@@ -220,7 +220,7 @@ def lift_height_times(time, height, pct, rest_tol_m=0.002, where="<box>"):
     for k, lev in enumerate(levels):
         j = int(np.searchsorted(run_max, lev, side="left"))
         j = min(max(j, 1), len(seg_t) - 1)
-        h0, h1 = run_max[j - 1], seg_h[j]
+        h0, h1 = seg_h[j - 1], seg_h[j]  # the crossing sample pair: h0 <= run_max[j-1] < lev <= h1
         frac = 1.0 if not h1 > h0 else (lev - h0) / (h1 - h0)
         out[k] = seg_t[j - 1] + np.clip(frac, 0.0, 1.0) * (seg_t[j] - seg_t[j - 1])
     return out
