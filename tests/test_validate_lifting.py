@@ -85,10 +85,18 @@ def _case(model, offsets_deg=None, success=True):
     tj, dets = joints_determinants(joints, model, task="lifting")
     det_tab = determinants_table(tj, dets)
     trials = {
-        "a": {"determinants": det_tab, "box": pd.DataFrame({"time": t, "y": _box(t)}), "grf": _grf(t, total, ("both",)),
-              "mass_kg": MASS},
-        "b": {"determinants": det_tab, "box": pd.DataFrame({"time": t, "y": _box(t, (0.7, 1.7))}),
-              "grf": _grf(t, total, ("both",)), "mass_kg": MASS},
+        "a": {
+            "determinants": det_tab,
+            "box": pd.DataFrame({"time": t, "y": _box(t)}),
+            "grf": _grf(t, total, ("both",)),
+            "mass_kg": MASS,
+        },
+        "b": {
+            "determinants": det_tab,
+            "box": pd.DataFrame({"time": t, "y": _box(t, (0.7, 1.7))}),
+            "grf": _grf(t, total, ("both",)),
+            "mass_kg": MASS,
+        },
     }
     pred = {
         "profiles": _joints(model, t, offsets_deg),
@@ -263,8 +271,15 @@ def test_geometry_plausible_and_consistent(geometry):
         assert -10 < r["toe_out_r_deg"] < 30 and -10 < r["toe_out_l_deg"] < 30
         assert r["max_foot_marker_sd_m"] < 0.01  # the feet stand still
         assert abs(r["floor_y_m"]) < 0.03
-    tol = {"h1_m": 0.01, "h2_m": 0.05, "d1_m": 0.06, "d2_m": 0.05, "T_lift_fingers_s": 0.2,
-           "feet_distance_ankle_markers_m": 0.03, "toe_out_mean_deg": 5.0}
+    tol = {
+        "h1_m": 0.01,
+        "h2_m": 0.05,
+        "d1_m": 0.06,
+        "d2_m": 0.05,
+        "T_lift_fingers_s": 0.2,
+        "feet_distance_ankle_markers_m": 0.03,
+        "toe_out_mean_deg": 5.0,
+    }
     for k, v in tol.items():
         assert abs(a[k] - b[k]) < v, k
         assert g.loc["mean", k] == pytest.approx(0.5 * (a[k] + b[k]))

@@ -396,12 +396,16 @@ def prediction_status(summary):
     if summary is None or len(summary) == 0:
         return "no prediction: empty summary", None
     s = summary
-    row = s[s["stage"] == "optimal"].iloc[-1] if "stage" in s.columns and (s["stage"] == "optimal").any() else s.iloc[-1]
+    row = (
+        s[s["stage"] == "optimal"].iloc[-1] if "stage" in s.columns and (s["stage"] == "optimal").any() else s.iloc[-1]
+    )
     ok = bool(row.get("success", True))
     if ok:
         return "ok", row
-    return (f"prediction not converged: stage {row.get('stage', '?')} ({row.get('status', '?')}); last iterate compared",
-            row)
+    return (
+        f"prediction not converged: stage {row.get('stage', '?')} ({row.get('status', '?')}); last iterate compared",
+        row,
+    )
 
 
 # -- the stage -----------------------------------------------------------------------------------
@@ -518,7 +522,7 @@ def validation_figures(curves, title="", status="ok"):
     _legend_below(fig, axes)
     fig.suptitle(_title(title, "determinants", status))
     figs["determinants"] = fig
-    fig = Figure(figsize=(6.5, 4.6), layout="constrained")
+    fig = Figure(figsize=(8.5, 5.2), layout="constrained")
     ax = fig.subplots()
     for i, k in enumerate(sorted(curves["grf_trials"])):
         ax.plot(pct, curves["grf_trials"][k], color=f"C{i + 1}", lw=1, label=f"measured {k} (plate 2, both feet)")
@@ -527,18 +531,20 @@ def validation_figures(curves, title="", status="ok"):
     ax.set_xlabel(X_LABEL)
     ax.set_ylabel("total vertical ground reaction (body weights)")
     ax.set_xlim(0, 100)
-    _legend_below(fig, [ax])
+    _legend_below(fig, [ax], ncol=2)
     fig.suptitle(_title(title, "vertical ground reaction", status))
     figs["grf"] = fig
     return figs
 
 
 def _title(title, what, status):
+    import textwrap
+
     s = f"{title}: {what}" if title else what
-    return s if status == "ok" else f"{s}\n({status})"
+    return s if status == "ok" else s + "\n" + textwrap.fill(f"({status})", 80)
 
 
-def _legend_below(fig, axes):
+def _legend_below(fig, axes, ncol=3):
     handles, names = {}, []
     for ax in axes:
         for h, lab in zip(*ax.get_legend_handles_labels()):
@@ -546,7 +552,9 @@ def _legend_below(fig, axes):
                 handles[lab] = h
                 names.append(lab)
     if names:
-        fig.legend([handles[k] for k in names], names, loc="outside lower center", ncol=min(len(names), 3), fontsize=8)
+        fig.legend(
+            [handles[k] for k in names], names, loc="outside lower center", ncol=min(len(names), ncol), fontsize=8
+        )
 
 
 # -- the Millard lift geometry ---------------------------------------------------------------------
@@ -625,7 +633,9 @@ def _trial_geometry(c3d_path, rest_tol_m=0.002, lift_markers=("RFIN", "LFIN"), f
         "toe_out_r_deg": float(foot_angle("R")),
         "toe_out_l_deg": float(foot_angle("L")),
         "n_rest_frames": int(rest.sum()),
-        "max_foot_marker_sd_m": float(max(np.std(mk[k], axis=0).max() for k in ("RANK", "LANK", "RHEE", "LHEE", "RTOE", "LTOE"))),
+        "max_foot_marker_sd_m": float(
+            max(np.std(mk[k], axis=0).max() for k in ("RANK", "LANK", "RHEE", "LHEE", "RTOE", "LTOE"))
+        ),
     }
     row["toe_out_mean_deg"] = 0.5 * (row["toe_out_r_deg"] + row["toe_out_l_deg"])
     return row
