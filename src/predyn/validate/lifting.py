@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import re
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -299,12 +300,9 @@ def compare_determinants(pct, pred, trials, keys=KEY_FRAMES, status="ok"):
     for d in DETERMINANTS:
         p = np.asarray(pred.get(d, np.full(len(pct), np.nan)), float)
         m = np.vstack([np.asarray(trials[k][d], float) for k in names])
-        with np.errstate(all="ignore"):
-            import warnings
-
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", RuntimeWarning)
-                mean, lo, hi = np.nanmean(m, 0), np.nanmin(m, 0), np.nanmax(m, 0)
+        with warnings.catch_warnings():  # all-NaN grid points (no trial there) stay NaN
+            warnings.simplefilter("ignore", RuntimeWarning)
+            mean, lo, hi = np.nanmean(m, 0), np.nanmin(m, 0), np.nanmax(m, 0)
         r2 = r2_keyframes(pct, p, pct, mean, keys)
         use = np.isfinite(p) & np.isfinite(lo) & np.isfinite(hi)
         share = float(((p[use] >= lo[use]) & (p[use] <= hi[use])).mean()) if use.any() else float("nan")
@@ -639,13 +637,6 @@ def _trial_geometry(c3d_path, rest_tol_m=0.002, lift_markers=("RFIN", "LFIN"), f
     }
     row["toe_out_mean_deg"] = 0.5 * (row["toe_out_r_deg"] + row["toe_out_l_deg"])
     return row
-
-
-GEOMETRY_UNITS = {
-    "trial": "",
-    "file": "",
-    "n_rest_frames": "",
-}
 
 
 def millard_lift_geometry(data_dir, rest_tol_m=0.002, cutoff_hz=8.0):
