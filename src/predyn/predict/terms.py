@@ -458,3 +458,5 @@ def term_schema():
 def glob_match(names, patterns):
     """Names matching any of the shell-style patterns."""
     return [n for n in names if any(fnmatch.fnmatch(n, p) for p in patterns)]
+from predyn.predict.strength_terms import StrengthLimits  # noqa: E402  (registers in the catalogue)
+TERMS[StrengthLimits.kind] = StrengthLimits
