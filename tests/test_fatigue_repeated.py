@@ -38,7 +38,7 @@ def oracle_capacities(region, period, n):
     for _ in range(n):
         caps.append(1.0 - y[2])
         for TL, dur in ((LEVEL[region], LIFT_S), (0.0, period - LIFT_S)):
-            sol = solve_ivp(rhs, (0.0, dur), y, args=(F, R, L, TL), method="Radau", rtol=1e-11, atol=1e-13)
+            sol = solve_ivp(rhs, (0.0, dur), y, args=(F, R, L, TL), method="LSODA", rtol=1e-11, atol=1e-13)
             y = sol.y[:, -1]
     return np.array(caps)
 
