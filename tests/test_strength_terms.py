@@ -253,3 +253,26 @@ def test_unusable_or_ambiguous_rows_are_input_errors(setup, tmp_path):
         build(setup, tmp_path, fits=dup)
     with pytest.raises(InputError, match="exactly one"):
         build(setup, tmp_path, {"age_group": "55-65"})
+
+
+def test_intensity_is_torque_over_fresh_strength(setup, tmp_path):
+    term, body, params = build(setup, tmp_path, {"percentile": 25})
+    qa, qda, qdda = state(setup)
+    q, qd, tau = full_state(setup, qa, qda, qdda)
+    names = setup[0].dof_names
+    got = term.intensity(q[None], qd[None], tau[None])
+    assert set(got) == {"general", "knee", "ankle"}
+    for region, joint in (("general", "hip"), ("knee", "knee"), ("ankle", "ankle")):
+        want = 0.0
+        for side in "rl":
+            i = names.index(next(d for d in DOFS if d.startswith(joint) and d.endswith(side)))
+            s = strength_oracle(joint, "flexion" if tau[i] >= 0 else "extension", q[i], qd[i], 25)
+            want = max(want, abs(tau[i]) / s)
+        np.testing.assert_allclose(got[region], [want], rtol=1e-10)
+    # a region is within its rows exactly when its intensity is at most its capacity
+    cap = {f"strength_capacity:{r}": float(got[r][0]) * 1.001 for r in got}
+    g, *_ = evaluate(term, body, params, np.r_[qa, qda, qdda], cap)
+    assert np.all(g >= -1e-12)
+    cap = {f"strength_capacity:{r}": float(got[r][0]) * 0.999 for r in got}
+    g, *_ = evaluate(term, body, params, np.r_[qa, qda, qdda], cap)
+    assert (g < 0).sum() == 3  # one binding row per region

@@ -298,8 +298,8 @@ def repeated_figure(result, title=None):
         ax[0].plot(g.lift, g.residual_capacity, "o-", ms=3, label=f"{region} capacity 1 - MF")
     per_lift = tab.drop_duplicates("lift")
     ok = per_lift[per_lift.success]
-    ax[1].plot(ok.lift, ok.hip_flexion_deg, "s-", ms=3, label="hip flexion at lowest point")
-    ax[1].plot(ok.lift, ok.knee_flexion_deg, "^-", ms=3, label="knee flexion at lowest point")
+    ax[1].plot(ok.lift, ok.hip_flexion_deg, "s-", ms=3, color="tab:purple", label="hip flexion at lowest point")
+    ax[1].plot(ok.lift, ok.knee_flexion_deg, "^-", ms=3, color="tab:brown", label="knee flexion at lowest point")
     ax[2].plot(ok.lift, ok.peak_lumbar_torque_Nm, "d-", ms=3, color="k", label="peak lumbar torque")
     for a in ax:
         if result.infeasible_lift is not None:

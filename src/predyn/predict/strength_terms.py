@@ -238,6 +238,23 @@ class StrengthLimits(Term):
         """(2 n_dofs,) N m: the row scales (surface peaks), in row order."""
         return np.array([d.scale[k] for d in self.dofs for k in DIRECTIONS], float)
 
+    def intensity(self, q, qd, tau):
+        """Task intensity per joint region [0-1+]: {region: (n,)} the largest over the
+        region's DOFs of |tau| / fresh strength in the torque's direction (book 6.6b; the
+        target load of predyn.fatigue, a fraction of the *fresh* maximum, capacity 1).
+
+        q, qd, tau: (n, ndof) numpy arrays on a time grid (rad, rad/s, N m), full model
+        vectors. A value above the region's capacity means the rows are violated there.
+        """
+        q, qd, tau = (np.atleast_2d(np.asarray(a, float)) for a in (q, qd, tau))
+        out = {}
+        for d in self.dofs:
+            sf, se = d.strengths(q[:, d.index], qd[:, d.index])
+            t = d.sign * tau[:, d.index]
+            tl = np.where(t >= 0, t / sf, -t / se)
+            out[d.region] = np.maximum(out[d.region], tl) if d.region in out else tl
+        return out
+
     def value(self, nodes):
         """(2 n_dofs,) margins [N m] (>= 0 inside the limits), row order of row_names()."""
         nd = nodes[0]
