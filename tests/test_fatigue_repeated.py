@@ -170,3 +170,19 @@ def test_bad_input():
         run(30.0, 2, missing)
     with pytest.raises(InputError, match="fatigue_params"):
         repeat_lifts(constant_predictor(), ["knee"], PARAMS, 30.0, LIFT_S, 2)
+
+
+def test_fatigue_models_as_the_fatigue_stage_picks_them(tmp_path):
+    import pandas as pd
+
+    from predyn.fatigue.repeated import as_model, fatigue_models
+
+    fit = pd.DataFrame({"joint_region": ["knee", "general"], "fit": ["abs_10_90"] * 2, "F": [0.02, 0.5], "R": [0.002, 0.5],
+                        "L": [10.0, 10.0]})
+    fit.to_parquet(tmp_path / "fit.parquet")
+    got = fatigue_models(["general", "knee", "ankle"], ROOT / "config/fatigue/constants.yaml", tmp_path / "fit.parquet")
+    assert (got["general"].F, got["general"].R) == (0.0097, 0.00091)  # published (config/fatigue/constants.yaml)
+    assert (got["ankle"].F, got["ankle"].R) == (0.00589, 0.00058)
+    assert (got["knee"].F, got["knee"].R) == (0.02, 0.002) and got["knee"].source.startswith("fitted")
+    m = as_model(got["knee"])
+    assert (m.F, m.R, m.L, m.r) == (0.02, 0.002, 10.0, 1.0)
