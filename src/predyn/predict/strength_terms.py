@@ -60,6 +60,22 @@ scale = the percentile surface's maximum over its fitted domain [N m] (exact:
 LogisticSurface.extrema). No division by S (tau / S is non-smooth near S = 0).
 `row_names()` lists "<dof>:flexion", "<dof>:extension" in that order, so that a failed
 solve's worst row `strength_limits@<phase>[i]` names the binding joint and direction.
+
+Task-file entry (all but `type` and `surfaces` optional; defaults shown):
+
+    - type: strength_limits
+      mode: path
+      surfaces: results/strength/fits.parquet
+      percentile: 50                 # (0, 100); CV per surface from the fits table
+      source: anderson2007           # fits table `source`
+      sex: male
+      age_group: "18-25"
+      dofs: ["hip_flexion_*", "knee_flexion_*", "ankle_dorsiflexion_*"]   # subset (globs)
+      regions: {hip: general}        # strength joint -> fatigue region
+      angle_offset_deg: {hip: 0}     # added to X per strength joint
+
+`intensity(q, qd, tau)` turns a solved motion into the per-region task intensity
+(|tau| / fresh strength) that drives the fatigue loop (predyn.fatigue.repeated).
 """
 
 from __future__ import annotations
