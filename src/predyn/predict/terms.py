@@ -466,6 +466,9 @@ def glob_match(names, patterns):
     return [n for n in names if any(fnmatch.fnmatch(n, p) for p in patterns)]
 
 
-from predyn.predict.lifting_terms import LIFTING_TERMS  # noqa: E402  (registers in the catalogue)
+# the task-specific terms live in their own modules and register here
+from predyn.predict.lifting_terms import LIFTING_TERMS  # noqa: E402
+from predyn.predict.strength_terms import StrengthLimits  # noqa: E402
 
 TERMS.update({cls.kind: cls for cls in LIFTING_TERMS})
+TERMS[StrengthLimits.kind] = StrengthLimits
