@@ -11,6 +11,9 @@ predict:
   # whole-body tasks with ground contact (both stages in one job per case)
   wholebody_tasks:
     - config/tasks/walking.yaml
+  # box lifting (feet fixed, a box carried by both hands)
+  lifting_tasks:
+    - config/tasks/lifting.yaml
   # compiled-solver cache: the optimal stage (and any rerun) loads the solver the feasible
   # stage compiled (needs tcc). Off by default: for the two-link lift the first build grows
   # from 1.2 s to 4.5 s (C generation + tcc) while the optimal stage's drops to 0.01 s, and

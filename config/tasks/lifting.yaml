@@ -11,8 +11,12 @@ description: >
   divided by its value at the feasible solution.
 source: "Xiang, Arora, Abdel-Malek (2019), ch. 8 (8.3-8.7, Table 8.1); FORMULATION.md sec. 10"
 model: config/models/wholebody.yaml
-# the toes are held flat on the ground with the feet, so they are frozen (53 active DOFs)
-freeze: ["toe_*"]
+# a lift in the sagittal plane: the toes are held flat with the feet, and the lateral and
+# axial DOFs are held at the neutral posture (the book's lift is symmetric, Figs. 8.10-8.13;
+# with all 53 free, the optimal stage had not converged after 500 iterations: measured);
+# hip rotation stays free so that the feet can turn out. 29 active DOFs.
+freeze: ["toe_*", pelvis_tz, pelvis_list, pelvis_rotation, "spine*_bending", "spine*_rotation", "neck*_bending", "neck*_rotation",
+         "shoulder_rotation_*", "forearm_*", "wrist_deviation_*", "ankle_inversion_*", "hip_adduction_*"]
 box:
   # book Table 8.1: 9.0 kg, 0.525 x 0.365 x 0.370 m (w x h x d); d1 0.490, h1 0.365,
   # d2 0.460, h2 1.370 m, T 1.2 s. The book does not say which point of the box h and d
@@ -50,7 +54,7 @@ torque_limits_Nm:
   "forearm_*": 20.0
   "wrist_*": 20.0
   default: 30.0
-transcription: {control_points: 8, between: 0, gauss: 2, phase_points: 3}
+transcription: {control_points: 6, between: 0, gauss: 2, phase_points: 3, dynamic_constraints: quadrature, cost_hessian: gauss_newton}
 normalise_objectives: true
 terms:
   # objectives: dynamic effort (eq. 7.26, normalised by the torque limits) and stability
@@ -60,14 +64,19 @@ terms:
   - {type: joint_torques, mode: cost, normalise: true, name: effort, weight: 0.1}
   - {type: zmp_support, mode: cost, name: stability, weight: 0.9}
   - {type: joint_torques, mode: path}
-  - {type: point_position, mode: path, targets: feet, tolerance_m: 0.001}  # feet held within 1 mm
+  # the feet: on their targets at the spline's knots, within 1 mm between them (equality
+  # rows at every constraint point are nearly dependent: measured, a rank-deficient active
+  # set and an optimal stage that crawls)
+  - {type: point_position, mode: path, targets: feet, grid: knots}
+  - {type: point_position, mode: path, targets: feet, grid: between_knots, tolerance_m: 0.001}
   - {type: zmp_support, mode: path, min_margin_m: 0.01}
   - {type: friction, mode: path, mu: 0.6, min_vertical_bw: 0.0}
   - {type: rest, mode: endpoint, at: start}
   - {type: rest, mode: endpoint, at: end}
   - {type: hand_grip, mode: endpoint, at: start, box_at: start}
   - {type: hand_grip, mode: endpoint, at: end, box_at: end}
-  - {type: hand_distance, mode: path, tolerance_m: 0.001}
+  - {type: hand_distance, mode: path, grid: knots, tolerance_m: 0.0}
+  - {type: hand_distance, mode: path, grid: between_knots, tolerance_m: 0.002}
   - {type: vision, mode: path, max_angle_deg: 50.0}  # the book gives no cone; 50 deg half-angle assumed
   - type: box_clearance
     mode: path
@@ -100,9 +109,39 @@ initial:
     "elbow_flexion_*": [10.0, 100.0]
 ipopt: {max_iter: 500}
 ipopt_feasible: {}
-ipopt_optimal: {mu_init: 1.0e-3, bound_push: 1.0e-6, bound_frac: 1.0e-6, perturb_always_cd: "yes", constr_viol_tol: 1.0e-10}
+# the optimal stage: the effort of the lift stops falling (relative change < 1e-6 over 5
+# iterations, constraints met to 1e-8) long before IPOPT's dual-infeasibility test passes
+# (measured: the same objective to 4 digits at 170 and at 414 iterations), so that is its
+# acceptable exit
+ipopt_optimal: {mu_init: 1.0e-3, bound_push: 1.0e-6, bound_frac: 1.0e-6, perturb_always_cd: "yes", constr_viol_tol: 1.0e-10,
+                acceptable_iter: 5, acceptable_obj_change_tol: 1.0e-6, acceptable_constr_viol_tol: 1.0e-8,
+                acceptable_compl_inf_tol: 1.0e-6, acceptable_tol: 1.0e-2, acceptable_dual_inf_tol: 1.0e+10}
 output: {profile_points: 101}
 cases:
   - {name: box_9kg, description: "book Table 8.1, w1 = 0.1, w2 = 0.9"}
   - {name: effort, description: "dynamic effort only (w1 = 1)", weights: {effort: 1.0, stability: 0.0}}
   - {name: stability, description: "stability only (w1 = 0)", weights: {effort: 0.0, stability: 1.0}}
+  # the Millard et al. (2017) stoop lifts (trial t169, stoop1 and stoop2; the validation
+  # stage compares with them): the subject, the 15 kg box and its measured start and end
+  # (python -m predyn.validate.lifting geometry ../shared/data: the mean of the two trials)
+  - name: millard2017_stoop
+    description: "Millard, Sreenivasa, Mombaur (2017) Front. Robot. AI 4:41, doi:10.3389/frobt.2017.00041: stoop lift of a 15 kg box"
+    body: {stature_m: 1.73, mass_kg: 81.68, sex: male, source: "vuaHuman3d.lua metadata (shared data MANIFEST sec. 4)"}
+    box:
+      mass_kg: 15.0
+      # depth x height from the authors' box model (0.25 x 0.35 m drawing); width: the
+      # RFIN-LFIN distance while carried (0.31-0.32 m) less the hands' thickness
+      size_m: {width: 0.30, height: 0.35, depth: 0.25}
+      # the box CSV gives the box's COM; its geometric centre is 0.05 m above it
+      # (authors' model): h = 0.128 + 0.05 and 0.666 + 0.05 m, d from the ankle markers' midpoint
+      start: {height_m: 0.178, distance_m: 0.371}
+      end: {height_m: 0.716, distance_m: 0.239}
+      source: "Millard et al. (2017) stoop1/stoop2 box trajectories (*_15kgBox_2D.csv), mean of the two trials"
+    # from the box's lift-off to its arrival within 2 mm of its highest point (mean 1.119 s)
+    duration_s: 1.12
+    feet:
+      # ankle markers 0.297 m apart (lateral malleoli, ~3.5 cm outside the joint centres);
+      # toe-out 8.05 deg (heel-toe marker lines), mean of both feet and trials
+      distance_m: 0.23
+      angle_deg: 8.0
+      source: "Millard et al. (2017) stoop1/stoop2 C3D markers RANK, LANK, RHEE, LHEE, RTOE, LTOE"

@@ -14,11 +14,9 @@ import re
 from predyn.validate import lifting as validate_lift
 
 VALIDATE_LIFTING = (config.get("validate") or {}).get("lifting") or {}
-LIFTING_CASES = (
-    VALIDATE_LIFTING.get("cases")
-    or [c for t, c, _ in WB_CASES if t == "lifting"]
-    or ["millard2017_stoop"]
-)
+LIFTING_CASES = VALIDATE_LIFTING.get("cases") or [
+    c for t, c, _ in LIFT_CASES if t == "lifting" and c == "millard2017_stoop"
+]
 LIFTING_TRIALS = [
     t
     for t in VALIDATE_LIFTING.get("trials", ["stoop1", "stoop2"])
@@ -59,7 +57,7 @@ rule validate_lifting:
     params:
         trials={t: MOCAP_TRIALS[t] for t in LIFTING_TRIALS},
         task_file=lambda w: str(
-            WB_FILE.get(("lifting", w.case), "config/tasks/lifting.yaml")
+            LIFT_FILE.get(("lifting", w.case), "config/tasks/lifting.yaml")
         ),
         settings={
             k: v for k, v in VALIDATE_LIFTING.items() if k not in ("cases", "trials")
@@ -67,3 +65,6 @@ rule validate_lifting:
         validate=config.get("validate") or {},
     script:
         "../scripts/validate_lifting.py"
+
+if HAVE_DATA and LIFTING_TRIALS:
+    ALL_TARGETS += [f"results/validate/lifting/{c}/summary.parquet" for c in LIFTING_CASES]

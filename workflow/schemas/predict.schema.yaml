@@ -15,6 +15,12 @@ properties:
       src/predyn/schemas/wholebody_task.schema.yaml); both stages of a case run in one job
     type: array
     items: {type: string}
+  lifting_tasks:
+    description: >
+      box-lifting task files (config/tasks/lifting.yaml; schema
+      src/predyn/schemas/lifting_task.schema.yaml); both stages of a case run in one job
+    type: array
+    items: {type: string}
   cache:
     description: >
       compiled-solver cache shared by the two stages of a case (predyn.predict.cache):

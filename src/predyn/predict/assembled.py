@@ -142,8 +142,11 @@ class AssembledNLP:
     """The NLP of node groups over a Layout, with parameters p (n_p,) and variable
     bounds lbx, ubx (n_x,). build_s is the wall time of building."""
 
-    def __init__(self, layout, groups, n_p, lbx, ubx, options=None, progress=None):
+    def __init__(self, layout, groups, n_p, lbx, ubx, options=None, progress=None, cost_hessian="exact"):
         t0 = time.perf_counter()
+        if cost_hessian not in ("exact", "gauss_newton"):
+            raise ValueError(f"cost_hessian must be 'exact' or 'gauss_newton', got {cost_hessian!r}")
+        self.cost_hessian = cost_hessian
         self.layout, self.groups, self.n_p = layout, list(groups), int(n_p)
         self.lbx, self.ubx = np.asarray(lbx, float), np.asarray(ubx, float)
         self.progress = progress or (lambda msg: None)
@@ -164,7 +167,9 @@ class AssembledNLP:
             Y = ca.reshape(ca.mtimes(Adm, x), n_y, N)
             P = ca.repmat(p, 1, N)
             y1, p1 = ca.SX.sym("y", n_y), ca.SX.sym("p", self.n_p)
-            g1, c1 = fun(y1, p1)
+            outs = fun(y1, p1)
+            g1, c1 = outs[0], outs[1]
+            r1 = outs[2] if len(outs) > 2 else None
             fj = ca.Function(f"{grp.name}_jac", [y1, p1], [g1, ca.jacobian(g1, y1), c1, ca.gradient(c1, y1)])
             G, Jm, C, Gc = fj.map(N)(Y, P)
             w = ca.DM(np.asarray(grp.weights, float)).T
@@ -173,7 +178,7 @@ class AssembledNLP:
             if grp.n_g:
                 gs.append(ca.vec(G))
                 jacs.append(ca.mtimes(_blockdiag(Jm, n_y, N), Adm))
-            self._blocks.append((grp, Adm, Y, P, w, y1, p1, g1, c1))
+            self._blocks.append((grp, Adm, Y, P, w, y1, p1, g1, c1, r1))
         g = ca.vertcat(*gs) if gs else ca.MX(0, 1)
         J = ca.vertcat(*jacs) if jacs else ca.MX(0, nx)
         self._f, self._g = f, g
@@ -205,11 +210,20 @@ class AssembledNLP:
         lam_g = ca.MX.sym("lam_g", self.n_constraints)
         hess = ca.MX(nx, nx)
         k_g = 0
-        for grp, Adm, Y, P, w, y1, p1, g1, c1 in self._blocks:
+        for grp, Adm, Y, P, w, y1, p1, g1, c1, r1 in self._blocks:
             N, n_y = grp.n, y1.numel()
             sig, lam = ca.SX.sym("sigma"), ca.SX.sym("lam", grp.n_g)
-            lag = sig * c1 + (ca.dot(lam, g1) if grp.n_g else 0)
-            fh = ca.Function(f"{grp.name}_hess", [y1, p1, sig, lam], [ca.hessian(lag, y1)[0]])
+            if self.cost_hessian == "gauss_newton" and r1 is not None and r1.numel():
+                # c = r^T r: 2 J_r^T J_r, positive semi-definite (the residuals' own
+                # curvature dropped), plus the constraints' exact curvature
+                jr = ca.jacobian(r1, y1)
+                hc = 2.0 * sig * ca.mtimes(jr.T, jr)
+                hg = ca.hessian(ca.dot(lam, g1), y1)[0] if grp.n_g else ca.SX(n_y, n_y)
+                hl = hc + hg
+            else:
+                lag = sig * c1 + (ca.dot(lam, g1) if grp.n_g else 0)
+                hl = ca.hessian(lag, y1)[0]
+            fh = ca.Function(f"{grp.name}_hess", [y1, p1, sig, lam], [hl])
             lam_k = ca.reshape(lam_g[k_g : k_g + N * grp.n_g], grp.n_g, N) if grp.n_g else ca.MX(0, N)
             k_g += N * grp.n_g
             Hm = fh.map(N)(Y, P, lam_f * w, lam_k)

@@ -16,7 +16,11 @@ posture (palms medial, fingers down).
 The box's motion needs the force F = m (a_c - g) and the moment about its centre
 M = I_w alpha + omega x I_w omega (I_w = R I_box R^T); the hands supply them in equal
 shares, so each hand carries the load -F/2 at its point and the free moment -M/2 (the
-shares' moments about the centre cancel because the centre is the hands' midpoint). How
+shares' moments about the centre cancel because the centre is the hands' midpoint). The
+moment is optional (`rotational`): an upright box turns only with the hand line, so in a
+sagittal lift M is small next to the hands' torques, while its second derivatives stall
+the optimal stage (measured: 300 iterations without convergence, 50 without it);
+`moment_on_grid` reports the neglected M of a solution. How
 two hands share a load held between them is statically indeterminate; equal shares are
 the symmetric choice of a symmetric lift.
 """
@@ -37,29 +41,28 @@ def box_inertia(mass, size):
     return np.diag([m * (h * h + w * w) / 12.0, m * (d * d + w * w) / 12.0, m * (d * d + h * h) / 12.0])
 
 
-def _box_rotation(ph_r, ph_l):
-    """Box-to-global rotation (3, 3) from the two hand points: z along the hand line
-    (left to right hand), y the vertical made orthogonal to it, x = y x z."""
-    z = (ph_r - ph_l) / ca.norm_2(ph_r - ph_l)
+def _box_rotation(line):
+    """Box-to-global rotation (3, 3) from the hand line (left hand to right hand, (3,)):
+    z along it, y the vertical made orthogonal to it, x = y x z."""
+    z = line / ca.norm_2(line)
     up = ca.DM([0.0, 1.0, 0.0])
     y = up - ca.dot(up, z) * z
     y = y / ca.norm_2(y)
     return ca.horzcat(ca.cross(y, z), y, z)
 
 
-def _angular_function(dyn, k_r, k_l):
-    """Function (q, qd, qdd) -> (omega, alpha) (global) of the box: omega from
-    skew(omega) = dR/dt R^T, alpha its time derivative (k_r, k_l: the hand points' columns
-    in dyn.points)."""
-    n = dyn.model.ndof
-    q, qd, qdd = (ca.SX.sym(s, n) for s in ("q", "qd", "qdd"))
-    pos = dyn.points(q, ca.SX.zeros(n), ca.SX.zeros(n))[0]
-    r = _box_rotation(pos[:, k_r], pos[:, k_l])
-    rd = ca.reshape(ca.jtimes(ca.vec(r), q, qd), 3, 3)
+def _angular_function():
+    """Function (line, line_dot, line_ddot) -> (omega, alpha) (global rad/s, rad/s^2) of
+    the box whose rotation _box_rotation(line) follows the hand line: skew(omega) =
+    dR/dt R^T and alpha its time derivative, by forward derivatives over the 9 numbers
+    of the line's motion (cheap next to differentiating the hand frame's rotation)."""
+    d, dd, ddd = (ca.SX.sym(s, 3) for s in ("d", "dd", "ddd"))
+    r = _box_rotation(d)
+    rd = ca.reshape(ca.jtimes(ca.vec(r), d, dd), 3, 3)
     w = ca.mtimes(rd, r.T)
     omega = ca.vertcat(w[2, 1], w[0, 2], w[1, 0])
-    alpha = ca.jtimes(omega, q, qd) + ca.jtimes(omega, qd, qdd)
-    return ca.Function("box_angular", [q, qd, qdd], [omega, alpha], ["q", "qd", "qdd"], ["omega", "alpha"])
+    alpha = ca.jtimes(omega, ca.vertcat(d, dd), ca.vertcat(dd, ddd))
+    return ca.Function("box_angular", [d, dd, ddd], [omega, alpha], ["line", "line_dot", "line_ddot"], ["omega", "alpha"])
 
 
 @dataclass(frozen=True)
@@ -76,10 +79,11 @@ class CarriedBox:
     frame_l: int
     axes_local: dict  # side -> (palm normal (3,), tangent (3,)) in that hand's frame
     gravity: tuple
-    angular: object = field(default=None, compare=False, repr=False)  # Function (q, qd, qdd) -> (omega, alpha)
+    rotational: bool = False  # include I alpha + omega x I omega in the hands' load
+    angular: object = field(default=None, compare=False, repr=False)  # _angular_function()
 
     @classmethod
-    def for_model(cls, model, dyn, mass, size, hand_r="hand_r", hand_l="hand_l"):
+    def for_model(cls, model, dyn, mass, size, hand_r="hand_r", hand_l="hand_l", rotational=False):
         """The box held by the model's hand points, the hand axes from the neutral posture
         (palms medial: the right one to -z, the left one to +z; fingers down)."""
         frames = {"r": model.point(hand_r).frame, "l": model.point(hand_l).frame}
@@ -89,7 +93,7 @@ class CarriedBox:
             rot = rots[:, frames[side]].reshape(3, 3, order="F")
             axes[side] = (tuple(rot.T @ np.array([0.0, 0.0, medial])), tuple(rot.T @ np.array([0.0, -1.0, 0.0])))
         return cls(float(mass), tuple(float(v) for v in size), hand_r, hand_l, frames["r"], frames["l"], axes,
-                   tuple(float(g) for g in model.gravity), _angular_function(dyn, *[[p.name for p in model.points].index(h) for h in (hand_r, hand_l)]))
+                   tuple(float(g) for g in model.gravity), bool(rotational), _angular_function())
 
     @property
     def width(self):
@@ -104,7 +108,7 @@ class CarriedBox:
         """(centre (3,), rotation (3, 3) box to global) at node d (NodeData)."""
         def compute():
             p_r, p_l = d.position(self.hand_r), d.position(self.hand_l)
-            return 0.5 * (p_r + p_l), _box_rotation(p_r, p_l)
+            return 0.5 * (p_r + p_l), _box_rotation(p_r - p_l)
         return d.memo("box_pose", compute)
 
     def hand_axes(self, d, side):
@@ -116,14 +120,18 @@ class CarriedBox:
         return ca.mtimes(r, ca.DM(n_loc)), ca.mtimes(r, ca.DM(t_loc))
 
     def _angular(self, d):
-        """(omega, alpha) of the right hand frame (= of the box), global rad/s, rad/s^2."""
-        return d.memo("box_angular", lambda: self.angular(d.q, d.qd, d.qdd))
+        """(omega, alpha) of the box at node d, global rad/s, rad/s^2."""
+        a, b = self.hand_r, self.hand_l
+        return d.memo("box_angular", lambda: self.angular(d.position(a) - d.position(b), d.velocity(a) - d.velocity(b),
+                                                          d.acceleration(a) - d.acceleration(b)))
 
     def wrench(self, d):
         """(F, M): force (N) and moment about the centre (N m) the hands apply to the box."""
         def compute():
             a_c = 0.5 * (d.acceleration(self.hand_r) + d.acceleration(self.hand_l))
             F = self.mass * (a_c - ca.DM(self.gravity))
+            if not self.rotational:
+                return F, ca.SX.zeros(3)
             _, rot = self.pose(d)
             omega, alpha = self._angular(d)
             i_w = ca.mtimes(rot, ca.mtimes(ca.DM(self.inertia), rot.T))
@@ -141,3 +149,19 @@ class CarriedBox:
         half = 0.5 * np.asarray(self.size)
         signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float).T
         return np.asarray(centre, float).reshape(3, 1) + np.asarray(rot, float) @ (signs * half[:, None])
+
+
+def moment_on_grid(box, t, centre, rot):
+    """The moment (N m, (3, N)) the box's rotation needs, I_w alpha + omega x I_w omega,
+    from central differences of its numeric pose over a time grid t (N,) s; centre (3, N)
+    m, rot (N, 3, 3)."""
+    t = np.asarray(t, float)
+    rot = np.asarray(rot, float)
+    dr = np.gradient(rot, t, axis=0)
+    omega = np.array([(dr[k] @ rot[k].T)[[2, 0, 1], [1, 2, 0]] for k in range(len(t))])
+    alpha = np.gradient(omega, t, axis=0)
+    out = []
+    for k in range(len(t)):
+        i_w = rot[k] @ box.inertia @ rot[k].T
+        out.append(i_w @ alpha[k] + np.cross(omega[k], i_w @ omega[k]))
+    return np.array(out).T

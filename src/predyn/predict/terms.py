@@ -29,6 +29,8 @@ COMMON_SCHEMA = {
     "type": {"type": "string"},
     "mode": {"enum": ["cost", "path", "endpoint"]},
     "weight": {"type": "number", "minimum": 0},
+    "grid": {"enum": ["all", "knots", "between_knots"],
+             "description": "path terms: every constraint point (default), only the spline's knots, or only the points between them"},
     "name": {"type": "string", "description": "a cost term's name (its NLP parameters cost_weight:<name>, cost_scale:<name>)"},
     "phases": {"type": "array", "items": {"type": "string"}, "minItems": 1},
     "at": {"oneOf": [{"type": ["string", "number"]}, {"type": "array", "items": {"type": ["string", "number"]}, "minItems": 2, "maxItems": 2}]},
@@ -62,6 +64,7 @@ class Term:
     phases: tuple | None = None
     at: tuple | None = None
     name: str | None = None
+    grid: str = "all"
 
     # -- per term ---------------------------------------------------------------------
     def value(self, nodes):  # pragma: no cover - interface
@@ -103,7 +106,7 @@ def _common(spec):
         at = [at]
     return {"mode": spec.get("mode", "path"), "weight": float(spec.get("weight", 1.0)),
             "phases": tuple(spec["phases"]) if "phases" in spec else None, "at": tuple(at) if at is not None else None,
-            "name": spec.get("name")}
+            "name": spec.get("name"), "grid": spec.get("grid", "all")}
 
 
 @dataclass
@@ -117,6 +120,7 @@ class JointTorques(Term):
     schema_props = {"normalise": {"type": "boolean"}}
     normalise: bool = False
     limits: np.ndarray | None = None
+    dof_names: tuple = ()
 
     @classmethod
     def from_spec(cls, spec, ctx):
@@ -124,11 +128,15 @@ class JointTorques(Term):
             raise ValueError("torque_limits are needed for normalised effort or torque-limit constraints")
         if ctx.torque_limits is not None:
             ctx.params.add("torque_limit", ctx.torque_limits, "N m")
-        return cls(**_common(spec), normalise=bool(spec.get("normalise", False)), limits=ctx.torque_limits)
+        return cls(**_common(spec), normalise=bool(spec.get("normalise", False)), limits=ctx.torque_limits,
+                   dof_names=tuple(ctx.actuated_names))
 
     def value(self, nodes):
         d = nodes[0]
         return d.tau[d.body.actuated]
+
+    def labels(self, n):
+        return list(self.dof_names) if len(self.dof_names) == n else super().labels(n)
 
     def normaliser(self):
         return ca.DM(self.limits) if self.normalise else 1.0

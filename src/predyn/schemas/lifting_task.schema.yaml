@@ -34,6 +34,7 @@ $defs:
           depth: {type: number, exclusiveMinimum: 0, description: "front to back (m)"}
       start: {$ref: "#/$defs/place"}
       end: {$ref: "#/$defs/place"}
+      rotational_inertia: {type: boolean, description: "the box's I alpha + omega x I omega in the hands' load (default false; see predyn.predict.carried)"}
       source: {type: string}
   feet:
     type: object
@@ -62,6 +63,7 @@ $defs:
       phase_points: {type: integer, minimum: 0, description: "extra constraint points inside the lift"}
       scaling: {enum: [jacobi, none]}
       dynamic_constraints: {enum: [grid, quadrature]}
+      cost_hessian: {enum: [exact, gauss_newton], description: "the objective's Hessian in the optimal stage: exact, or 2 J^T J of its residuals (positive semi-definite)"}
   term:
     type: object
     required: [type]

@@ -50,7 +50,7 @@ $defs:
     type: object
     required: [type]
     properties:
-      type: {enum: [joint_torques, contact, foot_clearance, zmp_support, friction, arm_leg_coupling, self_avoidance, symmetry, dof_value, point_position]}
+      type: {type: string, description: "a term type of predyn.predict.terms.TERMS (checked with its own fields)"}
       mode: {enum: [cost, path, endpoint]}
       weight: {type: number, minimum: 0}
   initial:

@@ -25,9 +25,9 @@ from predyn.model import load_model
 from predyn.predict.assembled import AssembledNLP, Layout
 from predyn.predict.carried import CarriedBox
 from predyn.predict.evaluation import Body, Parameters, independent_rows, point_jacobians
-from predyn.predict.terms import TermContext, glob_match, term_from_spec, term_schema
+from predyn.predict.terms import TermContext, glob_match, term_from_spec
 from predyn.schemas import read_yaml, validate
-from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, _merge, _neutral_points, _per_dof, _phase, _support,
+from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, _check_terms, _merge, _neutral_points, _per_dof, _phase, _support,
                                     assemble_groups, control_point_bounds)
 
 CASE_KEYS = ("body", "box", "feet", "duration_s", "transcription", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal",
@@ -49,13 +49,6 @@ def load_lifting_task(path):
     return WholeBodyTask(path, data, cases)
 
 
-def _check_terms(terms, path, where):
-    """Each term entry against its own type's schema (predyn.predict.terms.term_schema)."""
-    schema = term_schema()
-    for k, spec in enumerate(terms):
-        validate(spec, schema, path, prefix=f"{where}.terms.{k}")
-
-
 def is_lifting_task(path):
     try:
         return read_yaml(path).get("kind") == "lifting"
@@ -75,6 +68,32 @@ class LiftingSetup(WholeBodySetup):
 
     def initial_guess(self):
         return lifting_initial_guess(self)
+
+    @property
+    def summary_units(self):
+        from predyn.tasks.lifting_outputs import SUMMARY_UNITS
+
+        return SUMMARY_UNITS
+
+    def summary_measures(self, ev):
+        from predyn.tasks.lifting_outputs import add_box, summary_measures
+
+        return summary_measures(self, add_box(self, ev))
+
+    def extra_tables(self, ev):
+        from predyn.tasks.lifting_outputs import add_box, box_table
+
+        return {"box": (box_table(add_box(self, ev)), {"x": "m", "y": "m", "z": "m", "pitch": "rad"})}
+
+    def write_recording(self, ev, path, properties):
+        from predyn.tasks.lifting_outputs import add_box, write_lifting_recording
+
+        write_lifting_recording(self, add_box(self, ev), path, properties)
+
+    def write_figures(self, ev, rows, directory):
+        from predyn.tasks.lifting_outputs import add_box, lifting_figures
+
+        lifting_figures(self, add_box(self, ev), rows, directory)
 
 
 def _model(task, case, root):
@@ -133,7 +152,7 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
     bx = case["box"]
     size = (float(bx["size_m"]["depth"]), float(bx["size_m"]["height"]), float(bx["size_m"]["width"]))
     dyn0 = make_dynamics(model, [], formulation="spatial")
-    box = CarriedBox.for_model(model, dyn0, float(bx["mass_kg"]), size)
+    box = CarriedBox.for_model(model, dyn0, float(bx["mass_kg"]), size, rotational=bool(bx.get("rotational_inertia", False)))
     positions = {w: _box_position(bx[w], w, path) for w in ("start", "end")}
     # the box's reaction on each hand, at the hand point, computed from the node's motion
     loads = [ExternalLoad(f"box_{s}", model.point(p).frame, model.point(p).position) for s, p in (("r", box.hand_r), ("l", box.hand_l))]
@@ -180,7 +199,8 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
     groups = assemble_groups(body, layout, [phase], terms, trc, params, closed_end=True)
     lbx, ubx = control_point_bounds(model, active, frozen, layout)
     opts = {f"ipopt.{k}": v for k, v in case.get("ipopt", {}).items()}
-    nlp = AssembledNLP(layout, groups, params.size, lbx, ubx, options=opts, progress=progress)
+    nlp = AssembledNLP(layout, groups, params.size, lbx, ubx, options=opts, progress=progress,
+                       cost_hessian=trc.get("cost_hessian", "exact"))
     setup = LiftingSetup(task, case, model, body, layout, [phase], params, nlp, terms, {}, case.get("initial", {}), params.pack(), 0.0,
                          None if data_dir is None else Path(data_dir), box=box, box_positions=positions)
     setup.build_s = time.perf_counter() - t_build

@@ -22,7 +22,7 @@ from predyn.model import load_model
 from predyn.predict.assembled import AssembledNLP, Layout, NodeGroup
 from predyn.predict.evaluation import (Body, NodeData, Parameters, Phase, Support, independent_rows, point_jacobians,
                                       rigid_contact_rows)
-from predyn.predict.terms import TermContext, glob_match, term_from_spec
+from predyn.predict.terms import TermContext, glob_match, term_from_spec, term_schema
 from predyn.schemas import read_yaml, validate
 
 G = 9.8062
@@ -64,8 +64,16 @@ def load_wholebody_task(path):
         case = _merge({key: data[key] for key in ("gait", "transcription", "loads", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal", "dynamics", "frozen_as_bounds") if key in data},
                       {key: v for key, v in c.items() if key != "name"})
         case["name"] = c["name"]
+        _check_terms(case["terms"], path, f"cases.{k}")
         cases[c["name"]] = case
     return WholeBodyTask(path, data, cases)
+
+
+def _check_terms(terms, path, where):
+    """Each term entry against its own type's schema (predyn.predict.terms.term_schema)."""
+    schema = term_schema()
+    for k, spec in enumerate(terms):
+        validate(spec, schema, path, prefix=f"{where}.terms.{k}")
 
 
 def is_wholebody_task(path):
@@ -130,6 +138,27 @@ class WholeBodySetup:
 
     def initial_guess(self):
         return initial_guess(self)
+
+    # -- outputs beyond the common tables (predyn.tasks.wholebody_run.write_case) ----------
+    summary_units = {}
+
+    def summary_measures(self, ev):
+        """Task-specific checks of a solved stage on the profile grid (summary columns)."""
+        return {}
+
+    def extra_tables(self, ev):
+        """{output name: (DataFrame, units)} written beside the common tables."""
+        return {}
+
+    def write_recording(self, ev, path, properties):
+        from predyn.tasks.wholebody_run import write_walking_recording
+
+        write_walking_recording(self, ev, path, properties)
+
+    def write_figures(self, ev, rows, directory):
+        from predyn.tasks.walking_figures import walking_figures
+
+        walking_figures(self, ev, rows, directory)
 
 
 def _support(model, side, points):
@@ -367,6 +396,7 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end):
     spline = layout.spline
     T = layout.duration
     cgrid = spline.constraint_grid(int(trc["between"]))
+    knots = np.round(spline.breakpoints, 12)
     bnds = sorted({0.0, 1.0, *[ph.start for ph in phases], *[ph.end for ph in phases]})
     # `phase_points` equally spaced points inside every phase as well, so that a short
     # phase (double support: 20 % of the step) is not held at its first point only
@@ -399,6 +429,15 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end):
         contact = [t for t in path if t.kind == "contact"]
         path = [t for t in path if t.kind != "contact"]
         nodes = phase_path_nodes(ph)
+        # equality rows of one point at more nodes than control points are nearly
+        # dependent (the same Jacobian times different basis rows): such terms can be
+        # held at the knots (`grid: knots`), and within a tolerance between them
+        for grid in ("knots", "between_knots"):
+            sub = [t for t in path if t.grid == grid]
+            at = nodes[np.isin(np.round(nodes, 12), knots) == (grid == "knots")]
+            if sub and at.size:
+                groups_out.append(_group(f"path_{ph.name}_{grid}", body, sub, [], ph, at[:, None], np.zeros(at.size), n_p, na))
+        path = [t for t in path if t.grid == "all"]
         if nodes.size and (path or contact):
             # the first node: touch-down rows with the other path terms; the later ones
             groups_out.append(_group(f"path_{ph.name}_first", body, contact + path, [], ph, nodes[:1, None], np.zeros(1), n_p, na))
@@ -439,16 +478,20 @@ def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
         lbs.append(lo)
         ubs.append(hi)
         scales.append(sc)
-        labels += [f"{t.kind}@{phase.name if phase else ''}[{i}]" for i in range(n)]
+        names = t.labels(n)
+        labels += [f"{t.kind}@{phase.name if phase else ''}[{i}]" + (f" {names[i]}" if names[i] != f"{t.kind}[{i}]" else "") for i in range(n)]
     c = ca.SX(0)
+    res = []  # c = sum of squares of res (a Gauss-Newton Hessian reads them)
     if cost_terms:
         w = p[0] / p[1]  # objective_weight / objective_scale
         for t in cost_terms:
             v = (t.value(nodes) - t.target()) / t.normaliser()
             wt = nodes[0].param(f"cost_weight:{t.name}") / nodes[0].param(f"cost_scale:{t.name}")
             c = c + w * wt * ca.sumsqr(v)
+            res.append(ca.sqrt(w * wt) * ca.vec(v))
     g = ca.vertcat(*rows) if rows else ca.SX(0, 1)
-    fun = ca.Function(name, [y, p], [g, c], ["y", "p"], ["g", "c"], {"cse": True})
+    r = ca.vertcat(*res) if res else ca.SX(0, 1)
+    fun = ca.Function(name, [y, p], [g, c, r], ["y", "p"], ["g", "c", "r"], {"cse": True})
     lb = np.concatenate(lbs) if lbs else np.zeros(0)
     ub = np.concatenate(ubs) if ubs else np.zeros(0)
     sc = np.concatenate(scales) if scales else np.zeros(0)

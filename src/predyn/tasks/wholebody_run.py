@@ -27,6 +27,9 @@ def stage_options(setup, stage):
     return {f"ipopt.{k}": v for k, v in opts.items()}
 
 
+FEASIBLE_TOL = 1e-8  # constraint units (m, rad, N m / limit)
+
+
 def solve_stages(setup, params=None, progress=None, start=None):
     """Run both stages; returns [(stage, result dict, named trajectory)] and the rows."""
     progress = progress or (lambda m: None)
@@ -36,6 +39,11 @@ def solve_stages(setup, params=None, progress=None, start=None):
     p_feas = P.pack({**params, "objective_weight": 0.0})
     t0 = time.perf_counter()
     feas = nlp.solve(x0, p_feas, "feasible", stage_options(setup, "feasible"))
+    if not feas["success"] and feas["max_violation"] < FEASIBLE_TOL:
+        # a constant objective leaves IPOPT nothing to minimise once the point is feasible
+        # (a degenerate search may then stall): a feasible iterate is this stage's answer
+        feas["success"] = True
+        feas["status"] = f"feasible ({feas['status']})"
     feas["wall_s"] = setup.build_s + time.perf_counter() - t0
     feas["objective"] = 0.0
     feas["p"] = p_feas
@@ -137,7 +145,7 @@ def evaluate_grid(setup, x, p, n_points):
     stack = lambda k: np.hstack([c[k] for c in cols])  # noqa: E731
     return {"t": u * lay.duration, "q": stack(0), "qd": stack(1), "qdd": stack(2), "tau": stack(3), "tau_raw": stack(4),
             "grf": {"r": (stack(5), stack(6)), "l": (stack(7), stack(8))}, "zmp": stack(9), "margin": stack(10).ravel(),
-            "com": stack(11), "phase": [_phase_of(setup, uk).name for uk in u]}
+            "com": stack(11), "phase": [_phase_of(setup, uk).name for uk in u], "x": np.asarray(x, float), "p": np.asarray(p, float)}
 
 
 def profiles_table(setup, ev):
@@ -180,7 +188,8 @@ def summary_rows(setup, stages, ev_by_stage):
             "peak_tau_Nm": peak, "body_mass_kg": setup.body.mass, **setup.summary_columns, "n_active_dofs": len(setup.body.active),
             "max_virtual_residual_rel": float(np.max(np.abs(ev["tau"][setup.body.virtual])) / (bw * _leg_length(setup)))
             if ok and ev is not None else float("nan"),
-            "objective_terms": "constant" if stage == "feasible" else "+".join(f"{t.weight:g}*{t.kind}" for t in setup.terms if t.mode == "cost"),
+            "objective_terms": "constant" if stage == "feasible" else "+".join(f"{t.weight:g}*{t.name}" for t in setup.terms if t.mode == "cost"),
+            **(setup.summary_measures(ev) if ok and ev is not None else {}),
         })
     return rows
 
@@ -227,7 +236,7 @@ def write_case(setup, stages, out, metadata, progress=None):
     evs = {s: (ev if s == use else evaluate_grid(setup, r["x"], r["p"], n_points)) for s, r in stages if r["success"]}
     rows = summary_rows(setup, stages, evs)
     meta = dict(metadata, solution_stage=use if sol["success"] else f"{use} (failed; the iterate, for diagnosis)")
-    units = {"objective": "", "max_violation": "constraint units", "worst_constraint": "", "objective_terms": "", "peak_tau_Nm": "N m",
+    units = {**setup.summary_units, "objective": "", "max_violation": "constraint units", "worst_constraint": "", "objective_terms": "", "peak_tau_Nm": "N m",
              "body_mass_kg": "kg", "speed_m_s": "m/s", "step_length_m": "m", "n_active_dofs": "", "max_virtual_residual_rel": ""}
     write_table(out["summary"], pd.DataFrame(rows), units, meta, schema="summary")
     write_table(out["profiles"], profiles_table(setup, ev), {}, meta, schema="profiles")
@@ -241,12 +250,13 @@ def write_case(setup, stages, out, metadata, progress=None):
     write_table(out["feasible_x"], {"dof": list(named["dof_names"]) , **{f"P{k}": named["P"][:, k] for k in range(named["P"].shape[1])}},
                 {f"P{k}": "rad or m" for k in range(named["P"].shape[1])}, {**meta, "T_s": named["T"], "stage": "feasible",
                                                                            "success": str(by_stage["feasible"]["success"])})
+    for name, (table, table_units) in setup.extra_tables(ev).items():
+        if name in out:
+            write_table(out[name], table, table_units, meta)
     if "recording" in out:
-        write_walking_recording(setup, ev, out["recording"], {k: str(v) for k, v in meta.items()})
+        setup.write_recording(ev, out["recording"], {k: str(v) for k, v in meta.items()})
     if "figures" in out:
-        from predyn.tasks.walking_figures import walking_figures
-
-        walking_figures(setup, ev, rows, out["figures"])
+        setup.write_figures(ev, rows, out["figures"])
     progress(f"wrote {Path(out['summary']).parent}")
     return ev, rows
 

@@ -1,0 +1,94 @@
+"""Cost of the box-lifting prediction (issue 11): build and both stages of the default case
+(`box_9kg`) and of variants, and a Pareto point after the first (the weights are NLP
+parameters: no rebuild, warm started from its neighbour's optimum).
+
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_lifting.py [--repeats N] [--variants a,b]
+
+Prints a table and writes results/benchmarks/lifting.parquet (case, variant, n_variables,
+n_constraints, build_s, solve_s, iterations, status, wall_s, ratio). Medians over the
+repeats; `ratio` is wall_s against the default variant of the same run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from pathlib import Path
+
+import pandas as pd
+
+from predyn.tasks.lifting import build_lifting_case, load_lifting_task
+from predyn.tasks.wholebody import named_trajectory
+from predyn.tasks.wholebody_run import cost_scales, solve_stages
+
+ROOT = Path(__file__).resolve().parents[1]
+TASK = ROOT / "config" / "tasks" / "lifting.yaml"
+
+VARIANTS = {
+    "default": {},
+    "exact_cost_hessian": {"transcription": {"cost_hessian": "exact"}},
+    "dynamics_on_grid": {"transcription": {"dynamic_constraints": "grid"}},
+}
+
+
+def run_case(task, variant, overrides):
+    t0 = time.perf_counter()
+    setup = build_lifting_case(task, "box_9kg", root=ROOT, overrides=overrides)
+    stages = solve_stages(setup)
+    wall = time.perf_counter() - t0
+    st = dict(stages)
+    ok = all(r["success"] for _, r in stages)
+    return setup, stages, {
+        "case": "box_9kg", "variant": variant, "n_variables": setup.nlp.n_variables, "n_constraints": setup.nlp.n_constraints,
+        "build_s": setup.build_s, "solve_s": st["feasible"]["solve_s"] + st["optimal"]["solve_s"],
+        "iterations": f"{st['feasible']['iterations']}+{st['optimal']['iterations']}",
+        "status": st["optimal"]["status"] if ok else f"{st['feasible']['status']} / {st['optimal']['status']}", "wall_s": wall}
+
+
+def pareto_point(setup, stages, w1=0.2):
+    """The next point of the front: same build and normalisation, warm started from the
+    default case's optimum; wall time against its own solve time."""
+    st = dict(stages)
+    params = cost_scales(setup, st["feasible"]["x"])
+    start = named_trajectory(setup, st["optimal"]["x"])
+    t0 = time.perf_counter()
+    out = solve_stages(setup, {**params, "cost_weight:effort": w1, "cost_weight:stability": 1.0 - w1}, start=start)
+    wall = time.perf_counter() - t0
+    o = dict(out)
+    return {"case": f"pareto_w1_{w1:g}", "variant": "warm_start", "n_variables": setup.nlp.n_variables,
+            "n_constraints": setup.nlp.n_constraints, "build_s": 0.0, "solve_s": o["feasible"]["solve_s"] + o["optimal"]["solve_s"],
+            "iterations": f"{o['feasible']['iterations']}+{o['optimal']['iterations']}", "status": o["optimal"]["status"], "wall_s": wall}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument("--variants", default=",".join(VARIANTS))
+    args = ap.parse_args(argv)
+    task = load_lifting_task(TASK)
+    rows = []
+    for variant in args.variants.split(","):
+        runs = []
+        for _ in range(args.repeats):
+            setup, stages, row = run_case(task, variant, VARIANTS[variant])
+            runs.append(row)
+            if variant == "default":
+                rows.append(pareto_point(setup, stages))
+        med = dict(runs[0])
+        for key in ("build_s", "solve_s", "wall_s"):
+            med[key] = statistics.median(r[key] for r in runs)
+        rows.append(med)
+    df = pd.DataFrame(rows)
+    base = df.loc[(df["variant"] == "default") & (df["case"] == "box_9kg"), "wall_s"]
+    df["ratio"] = df["wall_s"] / float(base.iloc[0]) if len(base) else float("nan")
+    pd.set_option("display.width", 200)
+    print(df.to_string(index=False, float_format=lambda v: f"{v:.2f}"))
+    out = ROOT / "results" / "benchmarks" / "lifting.parquet"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    df.to_parquet(out, index=False)
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,244 @@
+"""Box lifting (book ch. 8, FORMULATION sec. 10): the carried box's load model against
+finite differences of its own pose, static equilibrium with the box, the lifting terms
+against independent numpy evaluations, the foot placement and the task file's errors."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from predyn.errors import InputError
+from predyn.predict.carried import box_inertia
+from predyn.predict.evaluation import NodeData
+from predyn.tasks.lifting import build_lifting_case, foot_targets, load_lifting_task, static_posture
+from predyn.tasks.lifting_outputs import box_distance
+
+ROOT = Path(__file__).resolve().parents[1]
+TASK = ROOT / "config" / "tasks" / "lifting.yaml"
+G = 9.8062
+
+
+@pytest.fixture(scope="module")
+def setup():
+    return build_lifting_case(load_lifting_task(TASK), "box_9kg", root=ROOT)
+
+
+def _node_functions(setup):
+    """Functions of the node state y = [q_a, qd_a, qdd_a]: box pose, the box wrench, the
+    virtual wrench (the ground's) and the point positions."""
+    body = setup.body
+    na = len(body.active)
+    y = ca.SX.sym("y", 3 * na)
+    p = ca.SX.sym("p", setup.params.size)
+    d = NodeData(body, y, p, setup.phases[0])
+    c, r = setup.box.pose(d)
+    F, M = dataclasses.replace(setup.box, rotational=True).wrench(d)
+    Fg, _ = d.wrench
+    return ca.Function("f", [y, p], [c, ca.vec(r), F, M, Fg, d.tau[body.virtual]])
+
+
+def _trajectory(setup, seed=1):
+    """A smooth motion (control points: the neutral posture plus 0.2 rad / 5 cm noise)."""
+    rng = np.random.default_rng(seed)
+    lay = setup.layout
+    names = lay.dof_names
+    model = setup.model
+    P = np.array([model.joints[model.joint_index(n)].neutral for n in names])[:, None] + 0.2 * rng.standard_normal((lay.n_active, lay.n_control))
+    for k, n in enumerate(names):
+        if not model.joints[model.joint_index(n)].revolute:
+            P[k] = model.joints[model.joint_index(n)].neutral + 0.05 * rng.standard_normal(lay.n_control)
+    return lay.pack({"P": P})
+
+
+def test_box_inertia_closed_form_against_point_masses():
+    """The solid box's inertia against a fine grid of point masses (midpoint rule)."""
+    size = (0.37, 0.365, 0.525)
+    n = 40
+    axes = [(np.arange(n) + 0.5) / n * s - s / 2 for s in size]
+    X, Y, Z = np.meshgrid(*axes, indexing="ij")
+    pts = np.stack([X.ravel(), Y.ravel(), Z.ravel()])
+    m = 9.0 / pts.shape[1]
+    num = m * (np.sum(pts * pts) * np.eye(3) - pts @ pts.T)
+    np.testing.assert_allclose(box_inertia(9.0, size), num, rtol=2e-3, atol=1e-6)
+
+
+def test_box_wrench_against_finite_differences_of_its_pose(setup):
+    """F = m (a_c - g) and M = I_w alpha + omega x I_w omega, with a_c, omega, alpha from
+    central differences of the numeric box pose along a spline motion."""
+    fun = _node_functions(setup)
+    x = _trajectory(setup)
+    p = setup.params.pack()
+    lay = setup.layout
+    T = lay.duration
+    h = 1e-4 * T
+
+    def pose(t):
+        out = fun(lay.node_matrix([t / T]) @ x, p)
+        return np.asarray(out[0]).ravel(), np.asarray(out[1]).reshape(3, 3, order="F")
+
+    def omega(t):
+        (_, ra), (_, rb), (_, r0) = pose(t - h), pose(t + h), pose(t)
+        w = (rb - ra) / (2 * h) @ r0.T
+        return np.array([w[2, 1], w[0, 2], w[1, 0]])
+
+    box = setup.box
+    for u in (0.3, 0.55):
+        t = u * T
+        out = fun(lay.node_matrix([u]) @ x, p)
+        F, M = np.asarray(out[2]).ravel(), np.asarray(out[3]).ravel()
+        (ca_, _), (c0, r0), (cb, _) = pose(t - h), pose(t), pose(t + h)
+        a_c = (cb - 2 * c0 + ca_) / h**2
+        np.testing.assert_allclose(F, box.mass * (a_c - np.array([0.0, -G, 0.0])), rtol=1e-4, atol=1e-3)
+        w0 = omega(t)
+        alpha = (omega(t + h) - omega(t - h)) / (2 * h)
+        i_w = r0 @ box.inertia @ r0.T
+        expected = i_w @ alpha + np.cross(w0, i_w @ w0)
+        assert np.linalg.norm(expected) > 1e-3  # the motion does turn the box
+        np.testing.assert_allclose(M, expected, rtol=1e-3, atol=1e-4 * np.abs(expected).max())
+
+
+def test_static_posture_holds_the_box_and_the_ground_carries_body_and_box(setup):
+    """At rest in the start posture: hands on the handles (numpy positions), palms along
+    the box's width, the ground reaction = (body + box) weight, and with the GRF applied
+    the six virtual generalized forces vanish."""
+    lay = setup.layout
+    lb = setup.nlp.lbx[: lay.n_active]
+    ub = setup.nlp.ubx[: lay.n_active]
+    guess = setup.initial_guess()["P"][:, 0]
+    qa = static_posture(setup, 0.0, guess, lb, ub)
+    fun = _node_functions(setup)
+    y = np.concatenate([qa, np.zeros(2 * lay.n_active)])
+    out = fun(y, setup.params.pack())
+    Fg = np.asarray(out[4]).ravel()
+    weight = (setup.body.mass + setup.box.mass) * G
+    np.testing.assert_allclose(Fg, [0.0, weight, 0.0], atol=1e-9 * weight)
+    assert np.max(np.abs(np.asarray(out[5]))) < 1e-8 * weight
+    q = setup.body.frozen_values.copy()
+    q[setup.body.active] = qa
+    dyn, model = setup.body.dyn, setup.model
+    n = model.ndof
+    pos = np.asarray(dyn.points(q, np.zeros(n), np.zeros(n))[0])
+    rots = np.asarray(dyn.frames(q)[1])
+    names = [pt.name for pt in model.points]
+    c = setup.box_positions["start"]
+    for side, sign in (("r", 1.0), ("l", -1.0)):
+        point = f"hand_{side}"
+        np.testing.assert_allclose(pos[:, names.index(point)], c + sign * np.array([0.0, 0.0, setup.box.width / 2]), atol=1e-6)
+        frame = model.point(point).frame
+        normal = rots[:, frame].reshape(3, 3, order="F") @ np.asarray(setup.box.axes_local[side][0])
+        np.testing.assert_allclose(normal, [0.0, 0.0, -sign], atol=1e-6)
+
+
+def test_hand_axes_at_neutral_are_medial_palms_and_downward_fingers(setup):
+    model, dyn = setup.model, setup.body.dyn
+    rots = np.asarray(dyn.frames(model.neutral)[1])
+    for side, medial in (("r", -1.0), ("l", 1.0)):
+        rot = rots[:, model.point(f"hand_{side}").frame].reshape(3, 3, order="F")
+        n, t = (rot @ np.asarray(v) for v in setup.box.axes_local[side])
+        np.testing.assert_allclose(n, [0.0, 0.0, medial], atol=1e-12)
+        np.testing.assert_allclose(t, [0.0, -1.0, 0.0], atol=1e-12)
+    # the fingers point from the wrist to the hand point at neutral
+    names = [pt.name for pt in model.points]
+    pos = np.asarray(dyn.points(model.neutral, np.zeros(model.ndof), np.zeros(model.ndof))[0])
+    v = pos[:, names.index("hand_r")] - pos[:, names.index("wrist_r")]
+    np.testing.assert_allclose(v / np.linalg.norm(v), [0.0, -1.0, 0.0], atol=1e-9)
+
+
+def test_vision_and_clearance_rows_against_numpy(setup):
+    """The vision row is the cosine of the angle between the head's forward axis and the
+    eye-to-box vector; each clearance row the sphere's distance behind the box's rear face."""
+    vision = next(t for t in setup.terms if t.kind == "vision")
+    clear = next(t for t in setup.terms if t.kind == "box_clearance")
+    body, lay = setup.body, setup.layout
+    na = lay.n_active
+    y = ca.SX.sym("y", 3 * na)
+    p = ca.SX.sym("p", setup.params.size)
+    d = NodeData(body, y, p, setup.phases[0])
+    f = ca.Function("rows", [y, p], [vision.value([d]), clear.value([d])])
+    x = _trajectory(setup, seed=3)
+    yk = lay.node_matrix([0.4]) @ x
+    v_row, c_rows = (np.asarray(o).ravel() for o in f(yk, setup.params.pack()))
+    q = body.frozen_values.copy()
+    q[body.active] = yk[:na]
+    model, dyn = setup.model, body.dyn
+    n = model.ndof
+    pos = np.asarray(dyn.points(q, np.zeros(n), np.zeros(n))[0])
+    names = [pt.name for pt in model.points]
+    P = lambda k: pos[:, names.index(k)]  # noqa: E731
+    centre = 0.5 * (P("hand_r") + P("hand_l"))
+    head = np.asarray(dyn.frames(q)[1])[:, model.point("eye").frame].reshape(3, 3, order="F")
+    fwd0 = np.asarray(dyn.frames(model.neutral)[1])[:, model.point("eye").frame].reshape(3, 3, order="F").T @ [1.0, 0.0, 0.0]
+    e, v = head @ fwd0, centre - P("eye")
+    assert v_row[0] == pytest.approx(e @ v / np.linalg.norm(e) / np.linalg.norm(v), abs=1e-12)
+    z = (P("hand_r") - P("hand_l")) / np.linalg.norm(P("hand_r") - P("hand_l"))
+    yb = np.array([0.0, 1.0, 0.0]) - z[1] * z
+    yb /= np.linalg.norm(yb)
+    rot = np.column_stack([np.cross(yb, z), yb, z])
+    for row, (_, points, r) in zip(c_rows, clear.spheres):
+        s = np.mean([P(k) for k in points], axis=0)
+        assert row == pytest.approx(-(rot.T @ (s - centre))[0] - setup.box.size[0] / 2 - r, abs=1e-12)
+
+
+def test_box_distance_against_sampled_surface():
+    rng = np.random.default_rng(4)
+    half = np.array([0.185, 0.1825, 0.2625])
+    a = 0.4
+    rot = np.array([[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]])
+    centre = np.array([0.4, 0.8, 0.0])
+    g = np.linspace(-1, 1, 61)
+    faces = []
+    for axis in range(3):
+        for s in (-1, 1):
+            U, V = np.meshgrid(g, g)
+            pts = np.zeros((3, U.size))
+            others = [k for k in range(3) if k != axis]
+            pts[axis] = s * half[axis]
+            pts[others[0]] = U.ravel() * half[others[0]]
+            pts[others[1]] = V.ravel() * half[others[1]]
+            faces.append(pts)
+    surf = centre[:, None] + rot @ np.hstack(faces)
+    for _ in range(20):
+        point = centre + rng.uniform(-0.8, 0.8, 3)
+        u = rot.T @ (point - centre)
+        if np.all(np.abs(u) < half):
+            assert box_distance(point, centre, rot, half) == 0.0
+            continue
+        sampled = np.min(np.linalg.norm(surf - point[:, None], axis=0))
+        assert box_distance(point, centre, rot, half) == pytest.approx(sampled, abs=0.01)
+
+
+def test_foot_targets_place_and_turn_the_feet(setup):
+    from predyn.tasks.wholebody import _neutral_points
+
+    npos = _neutral_points(setup.model, setup.body.dyn)
+    pts = ["heel_med_r", "heel_lat_r", "ball_med_r", "ball_lat_r", "heel_med_l", "heel_lat_l", "ball_med_l", "ball_lat_l"]
+    same = foot_targets(setup.model, npos, pts)
+    for p in pts:
+        np.testing.assert_allclose(same[p], npos[p], atol=1e-12)
+    turned = foot_targets(setup.model, npos, pts, distance_m=0.30, angle_deg=8.0)
+    for side, sign in (("r", 1.0), ("l", -1.0)):
+        v0 = npos[f"ball_med_{side}"] - npos[f"heel_med_{side}"]
+        v1 = turned[f"ball_med_{side}"] - turned[f"heel_med_{side}"]
+        turn = np.degrees(np.arctan2(v1[2], v1[0]) - np.arctan2(v0[2], v0[0]))
+        assert turn == pytest.approx(sign * 8.0, abs=1e-9)  # toe-out: the toes turn outwards
+        assert np.linalg.norm(v1) == pytest.approx(np.linalg.norm(v0), abs=1e-12)
+    # the ankles (the rotation centres) end up 0.30 m apart
+    zr = turned["heel_med_r"][2] - (np.cos(np.radians(8)) * (npos["heel_med_r"] - npos["ankle_r"])[2]
+                                    + np.sin(np.radians(8)) * (npos["heel_med_r"] - npos["ankle_r"])[0])
+    assert zr == pytest.approx(0.15, abs=1e-12)
+
+
+def test_task_file_errors_name_the_field(tmp_path):
+    text = TASK.read_text()
+    bad = tmp_path / "lift.yaml"
+    bad.write_text(text.replace("max_angle_deg: 50.0", "max_angle_deg: 50.0, colour: red"))
+    with pytest.raises(InputError, match="terms.11"):
+        load_lifting_task(bad)
+    bad.write_text(text.replace("weights: {effort: 1.0, stability: 0.0}", "weights: {effrt: 1.0}"))
+    task = load_lifting_task(bad)
+    with pytest.raises(InputError, match="weights"):
+        build_lifting_case(task, "effort", root=ROOT)
