@@ -175,7 +175,7 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
     act_names = [names[i] for i in active]
     actuated_names = [names[i] for i in body.actuated]
     tl = _per_dof(data["torque_limits_Nm"], actuated_names, None, "torque_limits_Nm", path)
-    ctx_task = {"polygon_order": {"stance": hull}, "box": box, "box_positions": positions}
+    ctx_task = {"polygon_order": {"stance": hull}, "box": box, "box_positions": positions, "root": str(root)}
     ctx = TermContext(model, body, params, ctx_task, str(path), actuated_names, tl)
     terms = []
     weights = dict(case.get("weights", {}))
