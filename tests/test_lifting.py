@@ -150,7 +150,8 @@ def test_hand_axes_at_neutral_are_medial_palms_and_downward_fingers(setup):
 
 def test_vision_and_clearance_rows_against_numpy(setup):
     """The vision row is the cosine of the angle between the head's forward axis and the
-    eye-to-box vector; each clearance row the sphere's distance behind the box's rear face."""
+    eye-to-box vector; each clearance row the softmax of the sphere's distances beyond the
+    box's faces, never above its true clearance."""
     vision = next(t for t in setup.terms if t.kind == "vision")
     clear = next(t for t in setup.terms if t.kind == "box_clearance")
     body, lay = setup.body, setup.layout
@@ -178,9 +179,17 @@ def test_vision_and_clearance_rows_against_numpy(setup):
     yb = np.array([0.0, 1.0, 0.0]) - z[1] * z
     yb /= np.linalg.norm(yb)
     rot = np.column_stack([np.cross(yb, z), yb, z])
-    for row, (_, points, r) in zip(c_rows, clear.spheres):
-        s = np.mean([P(k) for k in points], axis=0)
-        assert row == pytest.approx(-(rot.T @ (s - centre))[0] - setup.box.size[0] / 2 - r, abs=1e-12)
+    half = np.asarray(setup.box.size) / 2
+    k = clear.sharpness
+    from predyn.predict.lifting_terms import FACES
+
+    for row, (_, points, r, faces) in zip(c_rows, clear.spheres):
+        u = rot.T @ (np.mean([P(j) for j in points], axis=0) - centre)
+        s = np.array([FACES[f][1] * u[FACES[f][0]] - half[FACES[f][0]] for f in faces])
+        expected = s[0] - r if len(s) == 1 else np.log(np.sum(np.exp(k * s))) / k - np.log(len(s)) / k - r
+        assert row == pytest.approx(expected, abs=1e-9)
+        # a lower bound of the true clearance (distance from the box minus r) when outside
+        assert row <= box_distance(u, np.zeros(3), np.eye(3), half) - r + 1e-12
 
 
 def test_box_distance_against_sampled_surface():
@@ -242,3 +251,54 @@ def test_task_file_errors_name_the_field(tmp_path):
     task = load_lifting_task(bad)
     with pytest.raises(InputError, match="weights"):
         build_lifting_case(task, "effort", root=ROOT)
+
+
+# -- the default case, solved (about 40 s) ------------------------------------------------
+@pytest.fixture(scope="module")
+def solved():
+    from predyn.tasks.wholebody_run import evaluate_grid, solve_stages
+    from predyn.tasks.lifting_outputs import add_box
+
+    setup = build_lifting_case(load_lifting_task(TASK), "box_9kg", root=ROOT)
+    stages = dict(solve_stages(setup))
+    opt = stages["optimal"]
+    ev = add_box(setup, evaluate_grid(setup, opt["x"], opt["p"], 201)) if opt["success"] else None
+    return setup, stages, ev
+
+
+def test_default_lift_solves_both_stages(solved):
+    setup, stages, ev = solved
+    assert stages["feasible"]["success"], stages["feasible"]["status"]
+    assert stages["optimal"]["success"], stages["optimal"]["status"]
+    # the optimum improves on the feasible start (normalised objective 1 there)
+    assert stages["optimal"]["f"] < 0.95
+
+
+def test_default_lift_physics_on_the_profile_grid(solved):
+    """With the GRF applied the six virtual generalized forces vanish (< 1e-6 of body
+    weight x stature); the body and the box start and end at rest, so the ground's
+    vertical impulse is (body + box) weight x T and the fore-aft one zero; the ZMP stays
+    inside the polygon, the hands are on the handles at the ends to 1 mm and no collision
+    sphere enters the box, at every point of a 201-point grid."""
+    from predyn.tasks.lifting_outputs import clearance, grip_errors
+
+    setup, _, ev = solved
+    bw = setup.body.mass * G
+    names = setup.body.point_names
+    q0 = setup.model.neutral
+    n = setup.model.ndof
+    stature = float(np.asarray(setup.body.dyn.points(q0, np.zeros(n), np.zeros(n))[0])[1, names.index("head_top")])
+    assert np.max(np.abs(ev["tau"][setup.body.virtual])) < 1e-6 * bw * stature
+    fy = ev["grf"]["r"][0][1] + ev["grf"]["l"][0][1]
+    fx = ev["grf"]["r"][0][0] + ev["grf"]["l"][0][0]
+    weight = (setup.body.mass + setup.box.mass) * G
+    T = ev["t"][-1]
+    assert np.trapezoid(fy, ev["t"]) / (weight * T) == pytest.approx(1.0, abs=2e-3)
+    assert abs(np.trapezoid(fx, ev["t"])) / (weight * T) < 2e-3
+    assert np.all(ev["margin"] >= 0.0), float(ev["margin"].min())
+    assert grip_errors(setup, ev) < 1e-3
+    dist, where = clearance(setup, ev)
+    assert dist >= 0.0, where
+    # the box goes from its start to its end placement
+    np.testing.assert_allclose(ev["box_centre"][:, 0], setup.box_positions["start"], atol=1e-3)
+    np.testing.assert_allclose(ev["box_centre"][:, -1], setup.box_positions["end"], atol=1e-3)

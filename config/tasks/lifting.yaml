@@ -14,7 +14,8 @@ model: config/models/wholebody.yaml
 # a lift in the sagittal plane: the toes are held flat with the feet, and the lateral and
 # axial DOFs are held at the neutral posture (the book's lift is symmetric, Figs. 8.10-8.13;
 # with all 53 free, the optimal stage had not converged after 500 iterations: measured);
-# hip rotation stays free so that the feet can turn out. 29 active DOFs.
+# hip rotation stays free so that the feet can turn out (with hip adduction and ankle
+# inversion free too, 33 DOFs, the optimal stage again ran out of 500 iterations). 29 active DOFs.
 freeze: ["toe_*", pelvis_tz, pelvis_list, pelvis_rotation, "spine*_bending", "spine*_rotation", "neck*_bending", "neck*_rotation",
          "shoulder_rotation_*", "forearm_*", "wrist_deviation_*", "ankle_inversion_*", "hip_adduction_*"]
 box:
@@ -107,7 +108,7 @@ initial:
     "shoulder_flexion_*": [40.0, 60.0]
     "shoulder_abduction_*": [10.0, 10.0]
     "elbow_flexion_*": [10.0, 100.0]
-ipopt: {max_iter: 500}
+ipopt: {max_iter: 800}
 ipopt_feasible: {}
 # the optimal stage: the effort of the lift stops falling (relative change < 1e-6 over 5
 # iterations, constraints met to 1e-8) long before IPOPT's dual-infeasibility test passes
@@ -120,7 +121,9 @@ output: {profile_points: 101}
 cases:
   - {name: box_9kg, description: "book Table 8.1, w1 = 0.1, w2 = 0.9"}
   - {name: effort, description: "dynamic effort only (w1 = 1)", weights: {effort: 1.0, stability: 0.0}}
-  - {name: stability, description: "stability only (w1 = 0)", weights: {effort: 0.0, stability: 1.0}}
+  # w1 = 0 leaves the motion undetermined wherever the ZMP can stay put (a flat objective:
+  # measured, 500 iterations without convergence); w1 = 0.01 picks the least effort among them
+  - {name: stability, description: "stability only (w1 = 0.01: a tie-break)", weights: {effort: 0.01, stability: 0.99}}
   # the Millard et al. (2017) stoop lifts (trial t169, stoop1 and stoop2; the validation
   # stage compares with them): the subject, the 15 kg box and its measured start and end
   # (python -m predyn.validate.lifting geometry ../shared/data: the mean of the two trials)
@@ -137,6 +140,27 @@ cases:
       start: {height_m: 0.178, distance_m: 0.371}
       end: {height_m: 0.716, distance_m: 0.239}
       source: "Millard et al. (2017) stoop1/stoop2 box trajectories (*_15kgBox_2D.csv), mean of the two trials"
+    # the box ends below the hips, 0.24 m in front of the ankles: looking at it takes more
+    # than the 50 deg cone (the static end posture is infeasible with it), so 80 deg here
+    term_options:
+      vision: {max_angle_deg: 80.0}
+      # the box starts on the floor, below the knees and thighs: they may pass over it
+      box_clearance:
+        spheres:
+          - {name: ankle_r, points: [ankle_r], radius_m: 0.05}
+          - {name: ankle_l, points: [ankle_l], radius_m: 0.05}
+          - {name: shank_r, points: [knee_r, ankle_r], radius_m: 0.055}
+          - {name: shank_l, points: [knee_l, ankle_l], radius_m: 0.055}
+          - {name: knee_r, points: [knee_r], radius_m: 0.06, faces: [rear, top]}
+          - {name: knee_l, points: [knee_l], radius_m: 0.06, faces: [rear, top]}
+          - {name: thigh_r, points: [hip_r, knee_r], radius_m: 0.075, faces: [rear, top]}
+          - {name: thigh_l, points: [hip_l, knee_l], radius_m: 0.075, faces: [rear, top]}
+          - {name: chest, points: [sternum], radius_m: 0.03, faces: [rear, top]}
+          - {name: neck, points: [neck_lower], radius_m: 0.06, faces: [rear, top]}
+    # the wider stance needs hip adduction and ankle inversion (33 active DOFs; the
+    # sagittal 29 make the start infeasible: measured)
+    freeze: ["toe_*", pelvis_tz, pelvis_list, pelvis_rotation, "spine*_bending", "spine*_rotation", "neck*_bending", "neck*_rotation",
+             "shoulder_rotation_*", "forearm_*", "wrist_deviation_*"]
     # from the box's lift-off to its arrival within 2 mm of its highest point (mean 1.119 s)
     duration_s: 1.12
     feet:

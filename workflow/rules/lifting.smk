@@ -2,7 +2,9 @@
 # (the contract's plus grf, zmp and box) and figures. Logic: predyn.tasks.lifting.
 from predyn.tasks.lifting import load_lifting_task
 
-_LIFT_SPECS = {f: load_lifting_task(f) for f in config["predict"].get("lifting_tasks", [])}
+_LIFT_SPECS = {
+    f: load_lifting_task(f) for f in config["predict"].get("lifting_tasks", [])
+}
 LIFT_CASES = [(s.name, c, f) for f, s in _LIFT_SPECS.items() for c in s.cases]
 LIFT_FILE = {(t, c): f for t, c, f in LIFT_CASES}
 

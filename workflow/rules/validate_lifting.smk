@@ -66,5 +66,8 @@ rule validate_lifting:
     script:
         "../scripts/validate_lifting.py"
 
+
 if HAVE_DATA and LIFTING_TRIALS:
-    ALL_TARGETS += [f"results/validate/lifting/{c}/summary.parquet" for c in LIFTING_CASES]
+    ALL_TARGETS += [
+        f"results/validate/lifting/{c}/summary.parquet" for c in LIFTING_CASES
+    ]

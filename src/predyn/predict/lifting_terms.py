@@ -147,23 +147,33 @@ class Vision(Term):
         return np.cos(hi), np.cos(lo), 1.0
 
 
+FACES = {"front": (0, 1.0), "rear": (0, -1.0), "top": (1, 1.0), "bottom": (1, -1.0), "right": (2, 1.0), "left": (2, -1.0)}
+
+
 @dataclass
 class BoxClearance(Term):
     """Collision avoidance of the box with spheres on the body (book eq. 8.22): each
     sphere (centre: a model point, or the midpoint of two, e.g. the shank between knee
-    and ankle; radius r, m) stays behind the box's rear face: -u_x - depth/2 - r >= 0 (m),
-    u the sphere centre in the box frame. The body is behind the box through a lift, so
-    this is the box-body distance where it matters (in front of the shins, thighs and
-    chest) and conservative above or below the box."""
+    and ankle; radius r, m) stays outside the box: with u the centre in the box frame and
+    s_f the signed distances beyond the sphere's `faces` (rear: -u_x - d/2, top: u_y -
+    h/2, bottom, front, right, left), a sphere is clear when max_f s_f >= r. The row is a
+    smooth lower bound of that max, softmax_k(s) - ln(n_f)/k - r >= 0 (m; log-sum-exp of
+    sharpness k, 1/m), so a satisfied row never lets a sphere in (it gives up at most
+    ln(n_f)/k). The default face is the rear one alone (the body is behind the box: a
+    half-space, smooth); a sphere the box may pass over (a knee at a low box) lists
+    [rear, top] (a disjunction, harder for the solver)."""
 
     kind = "box_clearance"
     schema_props = {"spheres": {"type": "array", "items": {"type": "object", "required": ["points", "radius_m"],
                                                            "properties": {"name": {"type": "string"},
                                                                           "points": {"type": "array", "items": {"type": "string"}, "minItems": 1, "maxItems": 2},
-                                                                          "radius_m": {"type": "number", "minimum": 0}},
-                                                           "additionalProperties": False}}}
+                                                                          "radius_m": {"type": "number", "minimum": 0},
+                                                                          "faces": {"type": "array", "minItems": 1, "items": {"enum": list(FACES)}}},
+                                                           "additionalProperties": False}},
+                    "sharpness_per_m": {"type": "number", "exclusiveMinimum": 0}}
     box: object = None
-    spheres: tuple = ()  # (name, points, radius)
+    spheres: tuple = ()  # (name, points, radius, faces)
+    sharpness: float = 200.0
 
     @classmethod
     def from_spec(cls, spec, ctx):
@@ -171,8 +181,8 @@ class BoxClearance(Term):
         for s in spec["spheres"]:
             for p in s["points"]:
                 ctx.model.point(p)  # raises with the known names
-            spheres.append((s.get("name", "+".join(s["points"])), tuple(s["points"]), float(s["radius_m"])))
-        return cls(**_common(spec), box=ctx.task["box"], spheres=tuple(spheres))
+            spheres.append((s.get("name", "+".join(s["points"])), tuple(s["points"]), float(s["radius_m"]), tuple(s.get("faces", ["rear"]))))
+        return cls(**_common(spec), box=ctx.task["box"], spheres=tuple(spheres), sharpness=float(spec.get("sharpness_per_m", 200.0)))
 
     @staticmethod
     def centre(d, points):
@@ -181,11 +191,13 @@ class BoxClearance(Term):
     def value(self, nodes):
         d = nodes[0]
         c, rot = self.box.pose(d)
-        half = 0.5 * self.box.size[0]
+        half = 0.5 * np.asarray(self.box.size)
+        k = self.sharpness
         rows = []
-        for _, points, r in self.spheres:
+        for _, points, r, faces in self.spheres:
             u = ca.mtimes(rot.T, self.centre(d, points) - c)
-            rows.append(-u[0] - half - r)
+            s = [FACES[f][1] * u[FACES[f][0]] - half[FACES[f][0]] for f in faces]
+            rows.append(s[0] - r if len(s) == 1 else ca.logsumexp(k * ca.vertcat(*s)) / k - np.log(len(s)) / k - r)
         return ca.vertcat(*rows)
 
     def bounds(self, nodes):

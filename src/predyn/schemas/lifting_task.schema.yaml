@@ -110,6 +110,7 @@ properties:
       properties:
         name: {type: string, pattern: "^[A-Za-z0-9_.\\-]+$"}
         description: {type: string}
+        freeze: {type: array, items: {type: string}, description: "DOF name patterns held at the neutral posture (replaces the task's)"}
         body: {$ref: "#/$defs/body"}
         box: {$ref: "#/$defs/box"}
         feet: {$ref: "#/$defs/feet"}
@@ -121,4 +122,5 @@ properties:
         ipopt_feasible: {type: object}
         ipopt_optimal: {type: object}
         normalise_objectives: {type: boolean}
+        term_options: {type: object, additionalProperties: {type: object}, description: "term type or name -> fields set over the task's terms"}
         weights: {type: object, additionalProperties: {type: number, minimum: 0}, description: "cost term name -> weight (over the terms' own)"}

@@ -30,8 +30,8 @@ from predyn.schemas import read_yaml, validate
 from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, _check_terms, _merge, _neutral_points, _per_dof, _phase, _support,
                                     assemble_groups, control_point_bounds)
 
-CASE_KEYS = ("body", "box", "feet", "duration_s", "transcription", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal",
-             "normalise_objectives", "weights")
+CASE_KEYS = ("freeze", "body", "box", "feet", "duration_s", "transcription", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal",
+             "normalise_objectives", "weights", "term_options")
 
 
 def load_lifting_task(path):
@@ -143,7 +143,7 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
     model = _model(task, case, root)
     T = float(case["duration_s"])
     names = model.dof_names
-    frozen = set(glob_match(names, data.get("freeze", [])))
+    frozen = set(glob_match(names, case.get("freeze", [])))
     active = [i for i, n in enumerate(names) if n not in frozen and model.joints[i].upper > model.joints[i].lower]
     params = Parameters()
     params.add("objective_weight", 1.0)
@@ -182,8 +182,15 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
     named = {s.get("name") for s in case["terms"] if s.get("mode") == "cost"}
     if set(weights) - named:
         raise InputError(path, f"cases.{case['name']}.weights", f"names of cost terms ({sorted(n for n in named if n)})", sorted(set(weights) - named))
+    options = dict(case.get("term_options", {}))
+    known = {s["type"] for s in case["terms"]} | {s.get("name") for s in case["terms"]}
+    if set(options) - known:
+        raise InputError(path, f"cases.{case['name']}.term_options", f"term types or names of the task ({sorted(k for k in known if k)})",
+                         sorted(set(options) - known))
     for k, spec in enumerate(case["terms"]):
         spec = dict(spec)
+        for key in (spec["type"], spec.get("name")):
+            spec.update(options.get(key, {}))
         if spec.get("mode") == "cost" and spec.get("name") in weights:
             spec["weight"] = float(weights[spec["name"]])
         if spec["type"] == "point_position" and spec.get("targets") == "feet":

@@ -70,7 +70,7 @@ def clearance(setup, ev):
     best, where = np.inf, ""
     for k in range(q.shape[1]):
         block = pos[:, k * npts : (k + 1) * npts]
-        for name, points, radius in term.spheres:
+        for name, points, radius, _ in term.spheres:
             centre = np.mean([block[:, names.index(p)] for p in points], axis=0)
             dist = box_distance(centre, ev["box_centre"][:, k], ev["box_rotation"][k], half) - radius
             if dist < best:
