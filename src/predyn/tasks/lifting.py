@@ -83,7 +83,7 @@ class LiftingSetup(WholeBodySetup):
     def extra_tables(self, ev):
         from predyn.tasks.lifting_outputs import add_box, box_table
 
-        return {"box": (box_table(add_box(self, ev)), {"x": "m", "y": "m", "z": "m", "pitch": "rad"})}
+        return {"box": (box_table(add_box(self, ev)), {"time": "s", "x": "m", "y": "m", "z": "m", "pitch": "rad"})}
 
     def write_recording(self, ev, path, properties):
         from predyn.tasks.lifting_outputs import add_box, write_lifting_recording

@@ -140,7 +140,7 @@ class WholeBodySetup:
         return initial_guess(self)
 
     # -- outputs beyond the common tables (predyn.tasks.wholebody_run.write_case) ----------
-    summary_units = {}
+    summary_units = {"speed_m_s": "m/s", "step_length_m": "m"}
 
     def summary_measures(self, ev):
         """Task-specific checks of a solved stage on the profile grid (summary columns)."""

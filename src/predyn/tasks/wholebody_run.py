@@ -35,9 +35,9 @@ def solve_stages(setup, params=None, progress=None, start=None):
     progress = progress or (lambda m: None)
     nlp, P = setup.nlp, setup.params
     params = dict(params or {})
+    t0 = time.perf_counter()  # the initial guess (lifting: two static postures) counts as the stage's time
     x0 = setup.layout.pack(setup.initial_guess()) if start is None else map_named(setup, start)
     p_feas = P.pack({**params, "objective_weight": 0.0})
-    t0 = time.perf_counter()
     feas = nlp.solve(x0, p_feas, "feasible", stage_options(setup, "feasible"))
     if not feas["success"] and feas["max_violation"] < FEASIBLE_TOL:
         # a constant objective leaves IPOPT nothing to minimise once the point is feasible
@@ -237,7 +237,7 @@ def write_case(setup, stages, out, metadata, progress=None):
     rows = summary_rows(setup, stages, evs)
     meta = dict(metadata, solution_stage=use if sol["success"] else f"{use} (failed; the iterate, for diagnosis)")
     units = {**setup.summary_units, "objective": "", "max_violation": "constraint units", "worst_constraint": "", "objective_terms": "", "peak_tau_Nm": "N m",
-             "body_mass_kg": "kg", "speed_m_s": "m/s", "step_length_m": "m", "n_active_dofs": "", "max_virtual_residual_rel": ""}
+             "body_mass_kg": "kg", "n_active_dofs": "", "max_virtual_residual_rel": ""}
     write_table(out["summary"], pd.DataFrame(rows), units, meta, schema="summary")
     write_table(out["profiles"], profiles_table(setup, ev), {}, meta, schema="profiles")
     g = grf_table(ev)
