@@ -37,7 +37,9 @@ import pandas as pd
 from predyn.errors import InputError
 
 EFFORT, STABILITY = "effort", "stability"
-DEFAULT_W1 = tuple(round(0.1 * k, 10) for k in range(11))
+#: w1 = 1, 0.9, ..., 0: solved from the effort-only end (measured: w1 = 0, stability only, from
+#: the initial guess stopped at IPOPT's 500 iterations; from its neighbour it starts near its optimum)
+DEFAULT_W1 = tuple(round(0.1 * k, 10) for k in range(10, -1, -1))
 STRENGTH_SURFACES = "results/strength/fits.parquet"
 PEAK_DOFS = {"hip": ("hip_flexion_r", "hip_flexion_l"), "knee": ("knee_flexion_r", "knee_flexion_l"),
              "ankle": ("ankle_dorsiflexion_r", "ankle_dorsiflexion_l"), "lumbar": ("spine1_flexion",)}
@@ -47,7 +49,7 @@ CANNOT_LIFT, CAN_LIFT = "cannot lift", "can lift"
 PARETO_UNITS = {"w1": "1", "w2": "1", EFFORT: "s", STABILITY: "m^2 s", "effort_normalised": "1", "stability_normalised": "1",
                 "objective": "1", "status": "", "feasible_status": "", "success": "", "iterations": "1",
                 "feasible_iterations": "1", "solve_s": "s", "wall_s": "s", "build_s": "s", "max_violation": "constraint units",
-                "worst_constraint": "", "start_from_w1": "1", "dominated": ""}
+                "worst_constraint": "", "start_from_w1": "1", "solve_order": "1", "dominated": ""}
 PARETO_DESCRIPTIONS = {
     "w1": "weight of the normalised effort (cost_weight:effort); w2 = 1 - w1 that of the normalised stability",
     EFFORT: "dynamic effort at the optimum: int sum_j (tau_j / tau_max_j)^2 dt (joint_torques cost, unnormalised) [s]",
@@ -62,6 +64,7 @@ PARETO_DESCRIPTIONS = {
     "wall_s": "wall time of the point's solve call, both stages (build excluded) [s]",
     "build_s": "the one build's time, on the first point only [s]",
     "start_from_w1": "w1 of the point whose optimum was the start (NaN: the task's initial guess)",
+    "solve_order": "position of the point in the solve sequence (0: the first, from the task's initial guess)",
     "dominated": "dominated among the successful points (minimising both); NA for a failed point",
 }
 
@@ -129,7 +132,7 @@ def pareto_front(task, case="box_9kg", w1_values=DEFAULT_W1, root=".", progress=
     w1_values: effort weights in [0, 1], solved in this order (each from the previous
     successful point's optimum). build, solve, costs, scales: injectable for tests
     (defaults build_lifting_case, solve_stages, term_costs, cost_scales).
-    Returns (DataFrame one row per w1 in the given order, metadata dict: the shared
+    Returns (DataFrame one row per w1, sorted by w1 (`solve_order`: the order solved), metadata dict: the shared
     normalisation, monotonicity, number of non-dominated points, build time).
     """
     from predyn.tasks.wholebody import named_trajectory
@@ -163,12 +166,12 @@ def pareto_front(task, case="box_9kg", w1_values=DEFAULT_W1, root=".", progress=
                      "solve_s": float(feas["solve_s"]) + float(opt["solve_s"]), "wall_s": wall,
                      "build_s": float(getattr(setup, "build_s", np.nan)) if k == 0 else np.nan,
                      "max_violation": float(opt["max_violation"]), "worst_constraint": str(opt.get("worst_constraint", "")),
-                     "start_from_w1": start_w1})
+                     "start_from_w1": start_w1, "solve_order": k})
         say(f"pareto w1 = {w1:g}: {opt['status']}, effort {e:.6g} s, stability {s:.6g} m^2 s, "
             f"{int(opt['iterations'])} iterations, {wall:.1f} s wall")
         if ok:
             start, start_w1 = named_trajectory(setup, opt["x"]), w1
-    df = pd.DataFrame(rows)
+    df = pd.DataFrame(rows).sort_values("w1", kind="stable").reset_index(drop=True)
     dom = dominated([(r[EFFORT], r[STABILITY]) if r["success"] else None for r in rows])
     df["dominated"] = pd.array(dom, dtype="boolean")
     mono = monotonicity(df.w1, df[EFFORT].where(df.success), df[STABILITY].where(df.success))
@@ -237,10 +240,9 @@ def binding_joint(label):
     """The DOF named by a constraint row label: 'joint_torques@stance[5] hip_flexion_r' ->
     'hip_flexion_r'; 'strength_limits@stance[3] strength_limits:knee_flexion_r:extension'
     -> 'knee_flexion_r' (direction dropped); '' when the row names no DOF."""
-    label = str(label or "")
-    if " " not in label:
+    head, _, name = str(label or "").partition(" ")
+    if "@" not in head or not name:
         return ""
-    name = label.rsplit(" ", 1)[-1]
     if name.startswith("strength_limits:"):
         name = name.split(":")[1]
     return name if "[" not in name else ""
