@@ -28,3 +28,43 @@ properties:
         case: {type: string}
         parameter: {enum: [backpack_lb, knee_flexion_max_deg]}
         values: {type: array, items: {type: number}, minItems: 1}
+  lifting_studies:
+    description: "studies of the lifting task: Pareto front, box mass x strength, repeated lifts (opt in: config/studies_lifting.yaml)"
+    type: object
+    required: [task]
+    additionalProperties: false
+    properties:
+      task: {type: string}
+      surfaces: {type: string, description: "the strength stage's fits table (rule fit_strength)"}
+      pareto:
+        type: object
+        required: [case, w1]
+        additionalProperties: false
+        properties:
+          case: {type: string}
+          w1: {type: array, items: {type: number, minimum: 0, maximum: 1}, minItems: 2, uniqueItems: true}
+      mass_strength:
+        type: object
+        required: [case, masses_kg, percentiles]
+        additionalProperties: false
+        properties:
+          case: {type: string}
+          masses_kg: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
+          percentiles: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 100}, minItems: 1}
+      repeated:
+        type: object
+        required: [cases]
+        additionalProperties: false
+        properties:
+          percentile: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 100}
+          cases:
+            type: array
+            items:
+              type: object
+              required: [name, case, period_s, n_lifts]
+              additionalProperties: false
+              properties:
+                name: {type: string, pattern: "^[A-Za-z0-9_\\-]+$"}
+                case: {type: string}
+                period_s: {type: number, exclusiveMinimum: 0}
+                n_lifts: {type: integer, minimum: 1}

@@ -495,3 +495,16 @@ def repeated_lifts(task, case, period_s, n_lifts, root=".", percentile=50.0, sur
         fatigue_params = fatigue_models(regions, Path(root) / constants, Path(root) / fatigue_fit, source, fit)
     res = repeat_lifts(pred, regions, fatigue_params, period_s, float(setup.layout.duration), n_lifts, progress)
     return res, pred
+
+
+def write_repeated_case(path, result, predictor, case, metadata=None):
+    """results/fatigue/repeated/<case>.parquet (predyn.fatigue.repeated.write_repeated), with
+    the predictor's per-lift record (capacities given, wall and IPOPT time [s], warm start,
+    largest raw intensity before clipping) in the metadata."""
+    from predyn.fatigue.repeated import write_repeated
+
+    calls = [{k: v for k, v in c.items()} for c in predictor.calls]
+    meta = {"lifts": calls, "percentile": getattr(predictor.term, "percentile", None),
+            "surfaces": getattr(predictor.term, "surfaces_file", ""), "normalisation": predictor.shared or {},
+            "normalisation_from": "feasible solution of lift 1", **(metadata or {})}
+    return write_repeated(path, result, case, meta)
