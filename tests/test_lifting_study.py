@@ -82,7 +82,8 @@ def test_pareto_bookkeeping_shared_scales_warm_starts_failures():
     def scales(setup, x, params):
         return {"cost_scale:effort": float(x[0]), "cost_scale:stability": 2.0 * float(x[0])}
 
-    df, meta = ls.pareto_front("task.yaml", "box_9kg", w1s, build=lambda *a: fake_setup(), solve=solve, costs=costs, scales=scales)
+    df, meta = ls.pareto_front("task.yaml", "box_9kg", w1s, build=lambda *a: fake_setup(), solve=solve, costs=costs, scales=scales,
+                               retry=False)
     # one normalisation: from the first point's feasible solution (x = 11), for every later point
     assert meta["normalisation"] == {"cost_scale:effort": 11.0, "cost_scale:stability": 22.0}
     assert "cost_scale:effort" not in calls[0]["params"]
@@ -93,7 +94,7 @@ def test_pareto_bookkeeping_shared_scales_warm_starts_failures():
     # warm starts: nothing for the first, then the previous successful optimum (0.5 failed)
     assert calls[0]["start"] is None
     starts = [float(c["start"]["P"][0, 0]) for c in calls[1:]]
-    assert starts == [1.0, 0.75, 0.75, 0.25]
+    assert starts == [1.0, 0.75, 0.75, 0.25]  # no retry asked
     # the table: sorted by w1, the solve order kept
     assert df.w1.tolist() == sorted(w1s) and df.solve_order.tolist() == [4, 3, 2, 1, 0]
     by_order = df.sort_values("solve_order")
@@ -200,3 +201,26 @@ def test_lift_predictor_capacity_warm_start_and_failure():
 def test_predictor_needs_strength_term():
     with pytest.raises(InputError):
         ls.LiftPredictor(fake_setup([]))
+
+
+def test_pareto_retry_from_the_other_neighbour_and_dominated_alignment():
+    starts = []
+
+    def solve(setup, params, progress, start):
+        w1 = params["cost_weight:effort"]
+        s0 = None if start is None else float(start["P"][0, 0])
+        starts.append((w1, s0))
+        ok = not (w1 == 0.5 and s0 == 1.0)  # fails from above, succeeds from below
+        return [("feasible", _stage(True, np.full(4, 9.0))), ("optimal", _stage(ok, np.full(4, w1)))]
+
+    # w1 = 0 gives a point worse in both terms than w1 = 0.5: dominated, at its own row
+    table = {1.0: (1.0, 3.0), 0.5: (2.0, 2.0), 0.0: (2.5, 2.5)}
+    df, meta = ls.pareto_front("task.yaml", "box_9kg", [1.0, 0.5, 0.0], build=lambda *a: fake_setup(), solve=solve,
+                               costs=lambda s, x, p: dict(zip(("effort", "stability"), table[float(x[0])])),
+                               scales=lambda s, x, p: {"cost_scale:effort": 1.0, "cost_scale:stability": 1.0})
+    assert starts == [(1.0, None), (0.5, 1.0), (0.0, 1.0), (0.5, 0.0)]  # the retry from w1 = 0, the other side
+    row = df.set_index("w1").loc[0.5]
+    assert row.success and row.attempts == 2 and row.start_from_w1 == 0.0 and row.solve_order == 3
+    assert df.w1.tolist() == [0.0, 0.5, 1.0]
+    assert df.dominated.tolist() == [True, False, False]
+    assert meta["n_nondominated"] == 2 and not meta["stability_monotone"]

@@ -49,7 +49,8 @@ CANNOT_LIFT, CAN_LIFT = "cannot lift", "can lift"
 PARETO_UNITS = {"w1": "1", "w2": "1", EFFORT: "s", STABILITY: "m^2 s", "effort_normalised": "1", "stability_normalised": "1",
                 "objective": "1", "status": "", "feasible_status": "", "success": "", "iterations": "1",
                 "feasible_iterations": "1", "solve_s": "s", "wall_s": "s", "build_s": "s", "max_violation": "constraint units",
-                "worst_constraint": "", "start_from_w1": "1", "solve_order": "1", "dominated": ""}
+                "worst_constraint": "", "start_from_w1": "1", "solve_order": "1", "attempts": "1",
+                "first_status": "", "first_wall_s": "s", "dominated": ""}
 PARETO_DESCRIPTIONS = {
     "w1": "weight of the normalised effort (cost_weight:effort); w2 = 1 - w1 that of the normalised stability",
     EFFORT: "dynamic effort at the optimum: int sum_j (tau_j / tau_max_j)^2 dt (joint_torques cost, unnormalised) [s]",
@@ -65,6 +66,8 @@ PARETO_DESCRIPTIONS = {
     "build_s": "the one build's time, on the first point only [s]",
     "start_from_w1": "w1 of the point whose optimum was the start (NaN: the task's initial guess)",
     "solve_order": "position of the point in the solve sequence (0: the first, from the task's initial guess)",
+    "attempts": "2: the point failed in the sweep and was solved again from another neighbour (retry)",
+    "first_status": "the optimal stage's status of the first attempt",
     "dominated": "dominated among the successful points (minimising both); NA for a failed point",
 }
 
@@ -124,16 +127,20 @@ def _check_w1(w1_values, where):
     return w
 
 
-def pareto_front(task, case="box_9kg", w1_values=DEFAULT_W1, root=".", progress=None, *, build=None, solve=None, costs=None,
-                 scales=None):
+def pareto_front(task, case="box_9kg", w1_values=DEFAULT_W1, root=".", progress=None, *, retry=True, build=None, solve=None,
+                 costs=None, scales=None):
     """The effort-stability front of a lifting case (module docstring).
 
     task: WholeBodyTask (load_lifting_task) or the task file's path; case: its case name;
-    w1_values: effort weights in [0, 1], solved in this order (each from the previous
-    successful point's optimum). build, solve, costs, scales: injectable for tests
-    (defaults build_lifting_case, solve_stages, term_costs, cost_scales).
-    Returns (DataFrame one row per w1, sorted by w1 (`solve_order`: the order solved), metadata dict: the shared
-    normalisation, monotonicity, number of non-dominated points, build time).
+    w1_values: effort weights in [0, 1], solved in this order, each from the previous
+    successful point's optimum. retry: after the sweep, a point that failed is solved once
+    more from the optimum of its nearest successful neighbour on the other side (or the
+    nearest one it was not started from); its row is then that attempt's (`attempts` 2).
+    build, solve, costs, scales: injectable for tests (defaults build_lifting_case,
+    solve_stages, term_costs, cost_scales).
+    Returns (DataFrame one row per w1, sorted by w1, `solve_order` the order solved;
+    metadata dict: the shared normalisation, monotonicity, number of non-dominated
+    points, build time).
     """
     from predyn.tasks.wholebody import named_trajectory
 
@@ -141,40 +148,66 @@ def pareto_front(task, case="box_9kg", w1_values=DEFAULT_W1, root=".", progress=
     build, solve, costs, scales = _solver_defaults(build, solve, costs, scales)
     w1s = _check_w1(w1_values, getattr(task, "path", task))
     setup = build(task, case, root, progress)
-    shared, rows, start, start_w1 = None, [], None, float("nan")
-    for k, w1 in enumerate(w1s):
+    state = {"shared": None}
+    optima = {}  # w1 -> x of a successful point
+
+    def point(k, w1, start_w1):
         weights = {f"cost_weight:{EFFORT}": w1, f"cost_weight:{STABILITY}": 1.0 - w1}
-        params = {**weights, **(shared or {})}
+        params = {**weights, **(state["shared"] or {})}
+        start = None if np.isnan(start_w1) else named_trajectory(setup, optima[start_w1])
         t0 = time.perf_counter()
         stages = dict(solve(setup, params, progress, start))
         wall = time.perf_counter() - t0
         feas, opt = stages["feasible"], stages["optimal"]
-        if shared is None and feas["success"]:
+        if state["shared"] is None and feas["success"]:
             # the normalisation of every point: the first point's feasible solution (the
             # same reference solve_stages normalised this point by)
-            shared = {k2: float(v) for k2, v in scales(setup, feas["x"], params).items()}
+            state["shared"] = {k2: float(v) for k2, v in scales(setup, feas["x"], params).items()}
         ok = bool(opt["success"])
         vals = costs(setup, opt["x"], params) if ok else {}
         e, s = float(vals.get(EFFORT, np.nan)), float(vals.get(STABILITY, np.nan))
-        sc = shared or {}
-        rows.append({"w1": w1, "w2": 1.0 - w1, EFFORT: e, STABILITY: s,
-                     "effort_normalised": e / sc.get(f"cost_scale:{EFFORT}", np.nan),
-                     "stability_normalised": s / sc.get(f"cost_scale:{STABILITY}", np.nan),
-                     "objective": float(opt.get("objective", np.nan)) if ok else np.nan, "status": str(opt["status"]),
-                     "feasible_status": str(feas["status"]), "success": ok, "iterations": int(opt["iterations"]),
-                     "feasible_iterations": int(feas["iterations"]),
-                     "solve_s": float(feas["solve_s"]) + float(opt["solve_s"]), "wall_s": wall,
-                     "build_s": float(getattr(setup, "build_s", np.nan)) if k == 0 else np.nan,
-                     "max_violation": float(opt["max_violation"]), "worst_constraint": str(opt.get("worst_constraint", "")),
-                     "start_from_w1": start_w1, "solve_order": k})
+        sc = state["shared"] or {}
         say(f"pareto w1 = {w1:g}: {opt['status']}, effort {e:.6g} s, stability {s:.6g} m^2 s, "
             f"{int(opt['iterations'])} iterations, {wall:.1f} s wall")
         if ok:
-            start, start_w1 = named_trajectory(setup, opt["x"]), w1
+            optima[w1] = opt["x"]
+        return {"w1": w1, "w2": 1.0 - w1, EFFORT: e, STABILITY: s,
+                "effort_normalised": e / sc.get(f"cost_scale:{EFFORT}", np.nan),
+                "stability_normalised": s / sc.get(f"cost_scale:{STABILITY}", np.nan),
+                "objective": float(opt.get("objective", np.nan)) if ok else np.nan, "status": str(opt["status"]),
+                "feasible_status": str(feas["status"]), "success": ok, "iterations": int(opt["iterations"]),
+                "feasible_iterations": int(feas["iterations"]),
+                "solve_s": float(feas["solve_s"]) + float(opt["solve_s"]), "wall_s": wall,
+                "build_s": float(getattr(setup, "build_s", np.nan)) if k == 0 else np.nan,
+                "max_violation": float(opt["max_violation"]), "worst_constraint": str(opt.get("worst_constraint", "")),
+                "start_from_w1": start_w1, "solve_order": k, "attempts": 1, "first_status": str(opt["status"]),
+                "first_wall_s": wall}
+
+    rows, last = [], float("nan")
+    for k, w1 in enumerate(w1s):
+        rows.append(point(k, w1, last))
+        if rows[-1]["success"]:
+            last = w1
+    if retry:
+        n = len(rows)
+        for i, r in enumerate(list(rows)):
+            if r["success"] or not optima:
+                continue
+            tried = r["start_from_w1"]
+            cands = sorted((w for w in optima if w != tried), key=lambda w: (abs(w - r["w1"]), w))
+            other = [w for w in cands if not np.isnan(tried) and (w - r["w1"]) * (tried - r["w1"]) < 0]
+            pick = (other or cands or [None])[0]
+            if pick is None:
+                continue
+            new = point(n, r["w1"], pick)
+            n += 1
+            new.update(attempts=2, first_status=r["first_status"], first_wall_s=r["wall_s"], build_s=r["build_s"])
+            rows[i] = new
     df = pd.DataFrame(rows).sort_values("w1", kind="stable").reset_index(drop=True)
-    dom = dominated([(r[EFFORT], r[STABILITY]) if r["success"] else None for r in rows])
+    dom = dominated([(r[EFFORT], r[STABILITY]) if r["success"] else None for r in df.to_dict("records")])
     df["dominated"] = pd.array(dom, dtype="boolean")
     mono = monotonicity(df.w1, df[EFFORT].where(df.success), df[STABILITY].where(df.success))
+    shared = state["shared"]
     meta = {"task": getattr(setup.task, "name", str(task)), "case": case, "normalisation": shared or {},
             "normalisation_from": f"feasible solution of the first point (w1 = {w1s[0]:g})",
             "n_points": len(df), "n_success": int(df.success.sum()), "n_nondominated": int((df.dominated == False).sum()),  # noqa: E712
