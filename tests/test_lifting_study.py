@@ -169,7 +169,7 @@ def test_cannot_lift_is_an_answer():
     assert bad.binding == label and bad.binding_joint == "knee_flexion_r" and bad.binding_direction == "extension"
     assert bad.solver_status == "Infeasible_Problem_Detected" and np.isnan(bad.hip_flexion_deg)
     assert (df[df.box_mass_kg < 25].status == ls.CAN_LIFT).all()
-    assert meta["n_cannot_lift"] == 1 and meta["cannot_lift"] == ["25 kg at P50: knee_flexion_r"]
+    assert meta["n_cannot_lift"] == 1 and meta["cannot_lift"] == ["25 kg at P50: knee_flexion_r (extension)"]
 
 
 def test_lift_predictor_capacity_warm_start_and_failure():
@@ -224,3 +224,20 @@ def test_pareto_retry_from_the_other_neighbour_and_dominated_alignment():
     assert df.w1.tolist() == [0.0, 0.5, 1.0]
     assert df.dominated.tolist() == [True, False, False]
     assert meta["n_nondominated"] == 2 and not meta["stability_monotone"]
+
+
+def test_torque_binding_names_the_joint_when_the_worst_row_does_not():
+    labels = ["point_position@stance[5]", "joint_torques@stance[0] hip_flexion_r",
+              "strength_limits@stance[0] strength_limits:knee_flexion_l:flexion"]
+    # g: the rows' scaled values; bounds: point row == 0, torque row in [-1, 1], strength row >= 0
+    nlp = SimpleNamespace(glabels=labels, lbg=np.array([0.0, -1.0, 0.0]), ubg=np.array([0.0, 1.0, np.inf]),
+                          gscale=np.array([1.0, 216.0, 300.0]), fg=lambda x, p: (0.0, np.array([0.5, 0.9, -0.1])))
+    setup = fake_setup()
+    setup.nlp = nlp
+    row, viol = ls.torque_binding(setup, np.zeros(4), np.zeros(1))
+    assert row == labels[2] and viol == pytest.approx(30.0)  # 0.1 x 300 N m violated
+    stages = {"feasible": _stage(False, np.zeros(4), worst=labels[0]), "optimal": _stage(False, np.zeros(4))}
+    out, x = ls._point_row(setup, stages, None, None)
+    assert x is None and out["status"] == ls.CANNOT_LIFT and out["binding"] == labels[0]
+    assert out["binding_joint"] == "knee_flexion_l" and out["binding_direction"] == "flexion"
+    assert ls.torque_binding(fake_setup(), np.zeros(4), np.zeros(1))[0] == ""

@@ -287,6 +287,27 @@ def binding_direction(label):
     return name.split(":")[2] if name.startswith("strength_limits:") and name.count(":") == 2 else ""
 
 
+TORQUE_ROWS = ("strength_limits@", "joint_torques@")
+
+
+def torque_binding(setup, x, p):
+    """At an iterate x (a failed solve's), the torque or strength row nearest to binding:
+    the `strength_limits` / `joint_torques` row with the largest violation [N m] (> 0:
+    violated; <= 0: the smallest slack). Returns (row label, violation N m), ("", NaN)
+    without such rows (or without an NLP: a fake setup)."""
+    nlp = getattr(setup, "nlp", None)
+    if nlp is None or not hasattr(nlp, "glabels"):
+        return "", float("nan")
+    idx = [i for i, lab in enumerate(nlp.glabels) if lab.startswith(TORQUE_ROWS)]
+    if not idx:
+        return "", float("nan")
+    g = np.asarray(nlp.fg(x, p)[1]).ravel()
+    with np.errstate(invalid="ignore"):
+        v = np.maximum(nlp.lbg - g, g - nlp.ubg) * np.abs(nlp.gscale)
+    k = max(idx, key=lambda i: v[i])
+    return nlp.glabels[k], float(v[k])
+
+
 def strength_term_spec(percentile, surfaces=STRENGTH_SURFACES, **extra):
     """The `strength_limits` path term of a lifting case at a strength percentile."""
     return {"type": "strength_limits", "mode": "path", "surfaces": str(surfaces), "percentile": float(percentile), **extra}
@@ -324,7 +345,7 @@ def lift_measures(setup, ev):
 
 MASS_STRENGTH_UNITS = {"box_mass_kg": "kg", "percentile": "%", "status": "", "success": "", "solver_status": "",
                        "feasible_status": "", "optimal_success": "", "binding": "", "binding_joint": "", "binding_direction": "",
-                       "max_violation": "constraint units", "hip_flexion_deg": "deg", "knee_flexion_deg": "deg",
+                       "binding_torque_row": "", "binding_torque_violation_Nm": "N m", "max_violation": "constraint units", "hip_flexion_deg": "deg", "knee_flexion_deg": "deg",
                        "box_lowest_m": "m", "box_lowest_t_s": "s", "peak_tau_hip_Nm": "N m", "peak_tau_knee_Nm": "N m",
                        "peak_tau_ankle_Nm": "N m", "peak_tau_lumbar_Nm": "N m", "solution_stage": "", "iterations": "1",
                        "build_s": "s", "solve_s": "s", "wall_s": "s", "start_from_kg": "kg"}
@@ -341,13 +362,18 @@ def _point_row(setup, stages, evaluate, measures):
              **{f"peak_tau_{k}_Nm": nan for k in PEAK_DOFS}}
     if not feas["success"]:
         label = str(feas.get("worst_constraint", ""))
+        trow, tviol = torque_binding(setup, feas["x"], feas["p"])
+        # the worst row names the joint when it is a torque or strength row; else the
+        # torque/strength row nearest to binding at the failed iterate does
+        named = label if binding_joint(label) else trow
         row.update(status=CANNOT_LIFT, success=False, solver_status=str(feas["status"]), binding=label,
-                   binding_joint=binding_joint(label), binding_direction=binding_direction(label),
+                   binding_joint=binding_joint(named), binding_direction=binding_direction(named),
+                   binding_torque_row=trow, binding_torque_violation_Nm=tviol,
                    max_violation=float(feas["max_violation"]), solution_stage="", **empty)
         return row, None
     use = opt if opt["success"] else feas
     row.update(status=CAN_LIFT, success=True, solver_status=str(opt["status"]), binding="", binding_joint="",
-               binding_direction="", max_violation=float(use["max_violation"]),
+               binding_direction="", binding_torque_row="", binding_torque_violation_Nm=nan, max_violation=float(use["max_violation"]),
                solution_stage="optimal" if opt["success"] else "feasible (optimal stage failed)")
     row.update(measures(setup, evaluate(setup, use["x"], use["p"])))
     return row, use["x"]
@@ -401,11 +427,12 @@ def mass_strength_study(task, masses, percentiles, case="box_9kg", root=".", sur
             if x is not None:
                 start, start_kg = named_trajectory(setup, x), m
     df = pd.DataFrame(rows)
-    cols = ["box_mass_kg", "percentile", "status", "success", "binding_joint", "binding_direction", "binding"]
+    cols = ["box_mass_kg", "percentile", "status", "success", "binding_joint", "binding_direction", "binding", "binding_torque_row"]
     df = df[cols + [c for c in df.columns if c not in cols]]
     meta = {"study": "lifting_mass_strength", "task": task.name, "case": case, "surfaces": str(surfaces),
             "normalisation": shared or {}, "n_cannot_lift": int((df.status == CANNOT_LIFT).sum()),
             "cannot_lift": [f"{r.box_mass_kg:g} kg at P{r.percentile:g}: {r.binding_joint or r.binding}"
+                            + (f" ({r.binding_direction})" if r.binding_direction else "")
                             for r in df[df.status == CANNOT_LIFT].itertuples()]}
     return df, meta
 
@@ -486,7 +513,12 @@ class LiftPredictor:
                            "solve_s": float(feas["solve_s"]) + float(opt["solve_s"]), "status": str(opt["status"]),
                            "feasible_status": str(feas["status"]), "warm": self.start is not None})
         if not feas["success"]:
-            return LiftOutcome(False, f"cannot lift: {feas['status']}", binding=str(feas.get("worst_constraint", "")))
+            label = str(feas.get("worst_constraint", ""))
+            trow, tviol = torque_binding(setup, feas["x"], feas.get("p", params))
+            self.calls[-1].update(binding_torque_row=trow, binding_torque_violation_Nm=tviol)
+            if not binding_joint(label) and trow:
+                label = f"{label} (torque row nearest to binding: {trow}, {tviol:.3g} N m)"
+            return LiftOutcome(False, f"cannot lift: {feas['status']}", binding=label)
         if self.shared is None:
             self.shared = {k: float(v) for k, v in self.scales(setup, feas["x"], params).items()}
         use = opt if opt["success"] else feas
