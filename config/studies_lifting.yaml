@@ -7,8 +7,9 @@
 #   results/studies/_aggregate/lifting_pareto/pareto.parquet (+ pareto.png)
 #   results/studies/_aggregate/lifting_mass_strength/mass_strength.parquet (+ mass_strength.png)
 #   results/fatigue/repeated/<case>.parquet (+ results/figures/fatigue/repeated_<case>.png)
-# Costs on one core (measured, see the study module): a Pareto point ~10-45 s, a
-# mass x strength point ~35 s, a repeated lift ~10-35 s; each rule is one job.
+# Costs on one shared core (measured 2026-12): a Pareto point 10-30 s (78 s when it runs
+# into IPOPT's 500 iterations), the 11-point front ~5 min; a mass x strength point 20-60 s;
+# a repeated lift 25-75 s (8 lifts 5-7 min). Each rule is one job.
 lifting_studies:
   task: config/tasks/lifting.yaml
   # the strength stage's surfaces (rule fit_strength), for the strength_limits term
