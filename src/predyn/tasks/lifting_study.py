@@ -445,7 +445,8 @@ def write_mass_strength(path, df, meta, metadata=None):
 
 def mass_strength_figure(df):
     """Per percentile against box mass [kg]: peak hip, knee, lumbar torque [N m] and hip,
-    knee flexion at the lowest point [deg]; cannot-lift points marked x at the bottom."""
+    knee flexion at the lowest point [deg]; cannot-lift points marked x at the bottom
+    (shifted 0.3 kg per percentile so that they do not hide each other)."""
     from matplotlib.figure import Figure
 
     from predyn.io.figures import legend_outside
@@ -462,7 +463,8 @@ def mass_strength_figure(df):
             ax.plot(ok.box_mass_kg, ok[col], "o-", color=f"C{j}", label=f"P{pct:g} strength")
             if len(bad):
                 y0 = np.nanmin(df[col]) if np.isfinite(np.nanmin(df[col].to_numpy(float))) else 0.0
-                ax.plot(bad.box_mass_kg, np.full(len(bad), y0), "x", color=f"C{j}", ms=9, mew=2,
+                # side by side (0.3 kg apart) where several percentiles fail at one mass
+                ax.plot(bad.box_mass_kg + 0.3 * (j - 1), np.full(len(bad), y0), "x", color=f"C{j}", ms=9, mew=2,
                         label=f"P{pct:g}: cannot lift")
             ax.set_ylabel(label)
     for ax in axs[3:]:
