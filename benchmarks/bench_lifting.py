@@ -28,7 +28,7 @@ TASK = ROOT / "config" / "tasks" / "lifting.yaml"
 VARIANTS = {
     "default": {},
     "exact_cost_hessian": {"transcription": {"cost_hessian": "exact"}},
-    "dynamics_on_grid": {"transcription": {"dynamic_constraints": "grid"}},
+    "dynamics_at_quadrature": {"transcription": {"dynamic_constraints": "quadrature"}},
 }
 
 

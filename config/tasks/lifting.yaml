@@ -55,10 +55,11 @@ torque_limits_Nm:
   "forearm_*": 20.0
   "wrist_*": 20.0
   default: 30.0
-# between: kinematic path terms (clearance, vision, grip, feet) at 3 more points per knot
-# interval (cheap: the dynamics terms sit at the quadrature points); with 0 a knee entered the
-# box by 4.5 mm between constraint points (measured on the 101-point grid)
-transcription: {control_points: 6, between: 3, gauss: 2, phase_points: 3, dynamic_constraints: quadrature, cost_hessian: gauss_newton}
+# every path term at every constraint point: the knots, 3 points between them and 3 inside
+# the lift (with the dynamics terms at the quadrature points only, the ZMP left the polygon
+# by 2-3.6 cm between them, and with no points between the knots a knee entered the box by
+# 4.5 mm: measured on the 201-point grid)
+transcription: {control_points: 6, between: 3, gauss: 2, phase_points: 3, dynamic_constraints: grid, cost_hessian: gauss_newton}
 normalise_objectives: true
 terms:
   # objectives: dynamic effort (eq. 7.26, normalised by the torque limits) and stability

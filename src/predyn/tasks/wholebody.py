@@ -451,7 +451,14 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end):
         cost_terms = [t for t in terms if t.mode == "cost" and t.at is None and t.applies_to(ph)]
         sel = np.array([phase_of(u) is ph for u in ug])
         if (cost_terms or dyn_terms) and sel.any():
-            groups_out.append(_group(f"dynamics_{ph.name}", body, dyn_terms, cost_terms, ph, ug[sel][:, None], T * wg[sel], n_p, na))
+            us, ws = ug[sel], T * wg[sel]
+            if dyn_terms:
+                # the phase's ends too (weight 0 in the cost): the quadrature points stop
+                # short of them, where a rest start or end has its largest accelerations
+                last = closed_end and ph is phases[-1]
+                ends = [u for u in (ph.start, ph.end) if (u < ph.end or last) and not np.any(np.isclose(us, u))]
+                us, ws = np.concatenate([us, ends]), np.concatenate([ws, np.zeros(len(ends))])
+            groups_out.append(_group(f"dynamics_{ph.name}", body, dyn_terms, cost_terms, ph, us[:, None], ws, n_p, na))
     times_named = {"start": 0.0, "end": 1.0}
     for k, t in enumerate(terms):
         if t.mode == "endpoint" or (t.mode == "cost" and t.at is not None):

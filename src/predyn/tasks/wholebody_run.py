@@ -38,7 +38,15 @@ def solve_stages(setup, params=None, progress=None, start=None):
     t0 = time.perf_counter()  # the initial guess (lifting: two static postures) counts as the stage's time
     x0 = setup.layout.pack(setup.initial_guess()) if start is None else map_named(setup, start)
     p_feas = P.pack({**params, "objective_weight": 0.0})
-    feas = nlp.solve(x0, p_feas, "feasible", stage_options(setup, "feasible"))
+    viol0, where0 = nlp.violation(np.clip(x0, nlp.lbx, nlp.ubx), p_feas) if start is not None else (np.inf, "")
+    if viol0 < FEASIBLE_TOL:
+        # a warm start that already meets every constraint (a Pareto point from its
+        # neighbour's optimum) is the feasible stage's answer: a constant-objective solve
+        # would only move it off that optimum
+        feas = {"status": "feasible (warm start)", "success": True, "iterations": 0, "solve_s": 0.0,
+                "x": np.clip(x0, nlp.lbx, nlp.ubx), "f": 0.0, "max_violation": viol0, "worst_constraint": where0}
+    else:
+        feas = nlp.solve(x0, p_feas, "feasible", stage_options(setup, "feasible"))
     if not feas["success"] and feas["max_violation"] < FEASIBLE_TOL:
         # a constant objective leaves IPOPT nothing to minimise once the point is feasible
         # (a degenerate search may then stall): a feasible iterate is this stage's answer
