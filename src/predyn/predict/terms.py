@@ -90,7 +90,8 @@ class Term:
         return 0.0
 
     def labels(self, n):
-        return [f"{self.kind}[{i}]" for i in range(n)]
+        """Names of the n rows appended to their constraint labels ('' for none)."""
+        return [""] * n
 
     @property
     def n_times(self):

@@ -73,6 +73,7 @@ $defs:
     properties:
       ramp: {type: object, additionalProperties: {type: array, items: {type: number}, minItems: 2, maxItems: 2}}
       bump: {type: object, additionalProperties: {type: number}}
+      static_ends: {type: boolean, description: "solve the start and end postures as static problems first (default true)"}
 properties:
   task: {type: string, pattern: "^[A-Za-z0-9_\\-]+$"}
   kind: {const: lifting}

@@ -27,7 +27,7 @@ from predyn.predict.carried import CarriedBox
 from predyn.predict.evaluation import Body, Parameters, independent_rows, point_jacobians
 from predyn.predict.terms import TermContext, glob_match, term_from_spec
 from predyn.schemas import read_yaml, validate
-from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, _check_terms, _merge, _neutral_points, _per_dof, _phase, _support,
+from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, _merge, load_task_cases, ramped_guess, _neutral_points, _per_dof, _phase, _support,
                                     assemble_groups, control_point_bounds)
 
 CASE_KEYS = ("freeze", "body", "box", "feet", "duration_s", "transcription", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal",
@@ -35,25 +35,7 @@ CASE_KEYS = ("freeze", "body", "box", "feet", "duration_s", "transcription", "te
 
 
 def load_lifting_task(path):
-    path = Path(path)
-    data = read_yaml(path)
-    validate(data, "lifting_task", path)
-    cases = {}
-    for k, c in enumerate(data["cases"]):
-        if c["name"] in cases:
-            raise InputError(path, f"cases.{k}.name", "a case name used once", c["name"])
-        case = _merge({key: data[key] for key in CASE_KEYS if key in data}, {key: v for key, v in c.items() if key != "name"})
-        case["name"] = c["name"]
-        _check_terms(case["terms"], path, f"cases.{k}")
-        cases[c["name"]] = case
-    return WholeBodyTask(path, data, cases)
-
-
-def is_lifting_task(path):
-    try:
-        return read_yaml(path).get("kind") == "lifting"
-    except Exception:  # noqa: BLE001 - not ours to judge here
-        return False
+    return load_task_cases(path, "lifting_task", CASE_KEYS)
 
 
 @dataclass
@@ -151,12 +133,13 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
 
     bx = case["box"]
     size = (float(bx["size_m"]["depth"]), float(bx["size_m"]["height"]), float(bx["size_m"]["width"]))
-    dyn0 = make_dynamics(model, [], formulation="spatial")
-    box = CarriedBox.for_model(model, dyn0, float(bx["mass_kg"]), size, rotational=bool(bx.get("rotational_inertia", False)))
-    positions = {w: _box_position(bx[w], w, path) for w in ("start", "end")}
     # the box's reaction on each hand, at the hand point, computed from the node's motion
-    loads = [ExternalLoad(f"box_{s}", model.point(p).frame, model.point(p).position) for s, p in (("r", box.hand_r), ("l", box.hand_l))]
+    hands = {"r": "hand_r", "l": "hand_l"}
+    loads = [ExternalLoad(f"box_{s}", model.point(p).frame, model.point(p).position) for s, p in hands.items()]
     dyn = make_dynamics(model, loads, formulation="spatial")
+    box = CarriedBox.for_model(model, dyn, float(bx["mass_kg"]), size, hands["r"], hands["l"],
+                               rotational=bool(bx.get("rotational_inertia", False)))
+    positions = {w: _box_position(bx[w], w, path) for w in ("start", "end")}
     load_models = {"box_r": box.hand_load, "box_l": box.hand_load}
     body = Body(model, dyn, active, model.neutral, params, [ld.name for ld in loads], load_models)
     npos = _neutral_points(model, dyn)
@@ -231,21 +214,9 @@ def lifting_initial_guess(setup):
     """Named trajectory {'P': (n_a, M)}: the neutral posture plus the task's ramps (from
     the start value to the end value over the lift) and sin(pi u) bumps, in degrees (m for
     translations), clipped to the joint limits."""
-    lay, model = setup.layout, setup.model
-    names = list(lay.dof_names)
-    M = lay.n_control
-    P = np.tile(np.array([model.joints[model.joint_index(n)].neutral for n in names])[:, None], (1, M))
-    s = np.linspace(0.0, 1.0, M)
+    M = setup.layout.n_control
     ini = setup.initial
-    for kind in ("ramp", "bump"):
-        for pattern, v in ini.get(kind, {}).items():
-            hits = glob_match(names, [pattern])
-            if not hits:
-                raise InputError(setup.task.path, f"initial.{kind}.{pattern}", f"a pattern matching active DOFs ({names})")
-            for n in hits:
-                scale = np.pi / 180.0 if model.joints[model.joint_index(n)].revolute else 1.0
-                shape = (v[0] + (v[1] - v[0]) * s) if kind == "ramp" else v * np.sin(np.pi * s)
-                P[names.index(n)] = P[names.index(n)] + scale * np.asarray(shape)
+    P = ramped_guess(setup)
     lb = setup.nlp.lbx[: P.size].reshape(P.shape, order="F")
     ub = setup.nlp.ubx[: P.size].reshape(P.shape, order="F")
     P = np.clip(P, lb, ub)
@@ -260,7 +231,7 @@ def lifting_initial_guess(setup):
     return {"P": P}
 
 
-def static_posture(setup, u, guess, lb, ub, progress=None):
+def static_posture(setup, u, guess, lb, ub):
     """The posture (n_a,) nearest `guess` (rad, m) that satisfies, at rest, every path term
     and every endpoint term at time u (0 or 1) of the lift: the feet in place, the hands
     on the box at its placement, the ZMP (then the COM's projection) inside the polygon,

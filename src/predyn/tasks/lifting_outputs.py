@@ -29,17 +29,10 @@ def box_function(setup):
 
 
 def box_poses(setup, ev):
-    """(centres (3, N), rotations (N, 3, 3)) on the profile grid of `ev`."""
-    lay = setup.layout
-    fun = box_function(setup)
-    u = ev["t"] / lay.duration
-    cs, rs = [], []
-    for k, uk in enumerate(u):
-        y = lay.node_matrix([uk]) @ ev["x"]
-        c, r = fun(y, ev["p"])
-        cs.append(np.asarray(c).ravel())
-        rs.append(np.asarray(r).reshape(3, 3, order="F"))
-    return np.array(cs).T, np.array(rs)
+    """(centres (3, N), rotations (N, 3, 3)) on the profile grid of `ev` (its node states)."""
+    n = ev["y"].shape[1]
+    c, r = box_function(setup).map(n)(ev["y"], np.tile(ev["p"][:, None], (1, n)))
+    return np.asarray(c), np.asarray(r).T.reshape(n, 3, 3).transpose(0, 2, 1)
 
 
 def box_table(ev):
@@ -129,13 +122,9 @@ def write_lifting_recording(setup, ev, path, properties):
     """The lift: the figure, the box (its faces), GRF arrows at the centres of pressure,
     the ZMP and the support polygon, on one timeline."""
     from predyn.io.recording import write_recording
-    from predyn.tasks.wholebody_run import _polygons
+    from predyn.tasks.wholebody_run import _polygons, grf_loads
 
-    loads = []
-    for side in ("r", "l"):
-        f, c = ev["grf"][side]
-        c = np.where(np.isnan(c), 0.0, c)
-        loads.append({"name": f"grf_{side}", "point": np.vstack([c[0], np.zeros(c.shape[1]), c[1]]).T, "force": f.T})
+    loads = grf_loads(ev["grf"])
     zx, zz = ev["zmp"]
     polygons = {"support_polygon": _polygons(setup, dict(ev, mirrored=[False] * len(ev["t"])))}
     faces = [_faces(setup.box.corners(ev["box_centre"][:, k], ev["box_rotation"][k])) for k in range(len(ev["t"]))]

@@ -53,16 +53,25 @@ def _merge(base, over):
     return out
 
 
+WALKING_CASE_KEYS = ("gait", "transcription", "loads", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal", "dynamics",
+                     "frozen_as_bounds")
+
+
 def load_wholebody_task(path):
+    return load_task_cases(path, "wholebody_task", WALKING_CASE_KEYS)
+
+
+def load_task_cases(path, schema, case_keys):
+    """A whole-body task file validated against `schema`, each case merged over the
+    task-level `case_keys` and its terms checked against their own types' schemas."""
     path = Path(path)
     data = read_yaml(path)
-    validate(data, "wholebody_task", path)
+    validate(data, schema, path)
     cases = {}
     for k, c in enumerate(data["cases"]):
         if c["name"] in cases:
             raise InputError(path, f"cases.{k}.name", "a case name used once", c["name"])
-        case = _merge({key: data[key] for key in ("gait", "transcription", "loads", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal", "dynamics", "frozen_as_bounds") if key in data},
-                      {key: v for key, v in c.items() if key != "name"})
+        case = _merge({key: data[key] for key in case_keys if key in data}, {key: v for key, v in c.items() if key != "name"})
         case["name"] = c["name"]
         _check_terms(case["terms"], path, f"cases.{k}")
         cases[c["name"]] = case
@@ -485,8 +494,7 @@ def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
         lbs.append(lo)
         ubs.append(hi)
         scales.append(sc)
-        names = t.labels(n)
-        labels += [f"{t.kind}@{phase.name if phase else ''}[{i}]" + (f" {names[i]}" if names[i] != f"{t.kind}[{i}]" else "") for i in range(n)]
+        labels += [f"{t.kind}@{phase.name if phase else ''}[{i}]" + (f" {name}" if name else "") for i, name in enumerate(t.labels(n))]
     c = ca.SX(0)
     res = []  # c = sum of squares of res (a Gauss-Newton Hessian reads them)
     if cost_terms:
@@ -509,24 +517,33 @@ def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
 def initial_guess(setup):
     """Named trajectory {'P': (n_a, M)}: the neutral posture, the pelvis moving forward
     by one step length, plus the task's linear ramps and sin(pi u) bumps (file degrees)."""
+    P = ramped_guess(setup)
+    norm = setup.initial.get("normative")
+    if norm and setup.data_dir is not None:
+        P = _normative_guess(setup, P, norm)  # replaces the rows it has curves for
+    P = np.clip(P, setup.nlp.lbx[: P.size].reshape(P.shape, order="F"), setup.nlp.ubx[: P.size].reshape(P.shape, order="F"))
+    return {"P": P}
+
+
+def ramped_guess(setup):
+    """Control points (n_a, M): the neutral posture plus the case's `initial` ramps (start
+    to end value over T) and sin(pi u) bumps, by DOF name pattern, in degrees (m for
+    translations); not clipped."""
     lay, model = setup.layout, setup.model
     names = list(lay.dof_names)
     M = lay.n_control
     P = np.tile(np.array([model.joints[model.joint_index(n)].neutral for n in names])[:, None], (1, M))
     s = np.linspace(0.0, 1.0, M)
-    ini = setup.initial
-    f = np.pi / 180.0
-    for n, (a, b) in ini.get("ramp", {}).items():
-        scale = f if model.joints[model.joint_index(n)].revolute else 1.0
-        P[names.index(n)] = P[names.index(n)] + scale * (a + (b - a) * s)
-    for n, amp in ini.get("bump", {}).items():
-        scale = f if model.joints[model.joint_index(n)].revolute else 1.0
-        P[names.index(n)] = P[names.index(n)] + scale * amp * np.sin(np.pi * s)
-    norm = ini.get("normative")
-    if norm and setup.data_dir is not None:
-        P = _normative_guess(setup, P, norm)  # replaces the rows it has curves for
-    P = np.clip(P, setup.nlp.lbx[: P.size].reshape(P.shape, order="F"), setup.nlp.ubx[: P.size].reshape(P.shape, order="F"))
-    return {"P": P}
+    for kind in ("ramp", "bump"):
+        for pattern, v in setup.initial.get(kind, {}).items():
+            hits = glob_match(names, [pattern])
+            if not hits:
+                raise InputError(setup.task.path, f"initial.{kind}.{pattern}", f"a pattern matching active DOFs ({names})")
+            for n in hits:
+                scale = np.pi / 180.0 if model.joints[model.joint_index(n)].revolute else 1.0
+                shape = (v[0] + (v[1] - v[0]) * s) if kind == "ramp" else v * np.sin(np.pi * s)
+                P[names.index(n)] = P[names.index(n)] + scale * np.asarray(shape)
+    return P
 
 
 def _normative_guess(setup, P, spec):

@@ -79,13 +79,9 @@ def solve_stages(setup, params=None, progress=None, start=None):
     return out
 
 
-def cost_terms(setup):
-    return [t for t in setup.terms if t.mode == "cost"]
-
-
 def term_costs(setup, x, params=None):
     """{cost term name: its value at x} (each term alone, weight 1, unscaled)."""
-    names = [t.name for t in cost_terms(setup)]
+    names = [t.name for t in setup.terms if t.mode == "cost"]
     base = {k: v for k, v in dict(params or {}).items() if not k.startswith(("cost_weight:", "cost_scale:"))}
     out = {}
     for n in names:
@@ -142,18 +138,20 @@ def _output_function(setup, phase):
 
 def evaluate_grid(setup, x, p, n_points):
     """Dict of arrays on a uniform grid of n_points over [0, T]: t (N,), q, qd, qdd, tau,
-    tau_raw (n, N), grf {side: (force (3, N), cop (2, N))}, zmp (2, N), margin (N,), com."""
+    tau_raw (n, N), grf {side: (force (3, N), cop (2, N))}, zmp (2, N), margin (N,), com,
+    the node states y (3 n_a, N) and the parameters p."""
     lay = setup.layout
     u = np.linspace(0.0, 1.0, n_points)
     funs = {ph.name: _output_function(setup, ph) for ph in setup.phases}
-    cols = []
+    cols, ys = [], []
     for uk in u:
         y = lay.node_matrix([uk]) @ x
+        ys.append(y)
         cols.append([np.asarray(v) for v in funs[_phase_of(setup, uk).name](y, p)])
     stack = lambda k: np.hstack([c[k] for c in cols])  # noqa: E731
     return {"t": u * lay.duration, "q": stack(0), "qd": stack(1), "qdd": stack(2), "tau": stack(3), "tau_raw": stack(4),
             "grf": {"r": (stack(5), stack(6)), "l": (stack(7), stack(8))}, "zmp": stack(9), "margin": stack(10).ravel(),
-            "com": stack(11), "phase": [_phase_of(setup, uk).name for uk in u], "x": np.asarray(x, float), "p": np.asarray(p, float)}
+            "com": stack(11), "phase": [_phase_of(setup, uk).name for uk in u], "y": np.column_stack(ys), "p": np.asarray(p, float)}
 
 
 def profiles_table(setup, ev):
@@ -289,17 +287,24 @@ def _two_steps(setup, ev):
             "phase": ev["phase"] + ev["phase"][1:], "mirrored": [False] * n + [True] * (n - 1)}
 
 
+def grf_loads(grf):
+    """The recording's GRF arrows: per foot {name, point (N, 3) at the COP on the ground
+    (the origin while the foot is off it), force (N, 3)} from {side: (force, cop)}."""
+    loads = []
+    for side in ("r", "l"):
+        f, c = grf[side]
+        c = np.where(np.isnan(c), 0.0, c)
+        loads.append({"name": f"grf_{side}", "point": np.vstack([c[0], np.zeros(c.shape[1]), c[1]]).T, "force": f.T})
+    return loads
+
+
 def write_walking_recording(setup, ev, path, properties):
     """Two steps on one timeline (the second mirrored; a stride as predicted), GRF arrows at
     the centres of pressure, the ZMP, and the support polygon of each time."""
     from predyn.io.recording import write_recording
 
     tl = _two_steps(setup, ev)
-    loads = []
-    for side in ("r", "l"):
-        f, c = tl["grf"][side]
-        c = np.where(np.isnan(c), 0.0, c)
-        loads.append({"name": f"grf_{side}", "point": np.vstack([c[0], np.zeros(c.shape[1]), c[1]]).T, "force": f.T})
+    loads = grf_loads(tl["grf"])
     zx, zz = tl["zmp"]
     zmp_pts = np.vstack([zx, np.zeros_like(zx), zz]).T
     write_recording(path, setup.model, tl["t"], tl["q"].T, tl["tau"].T, loads=loads, properties=properties, dynamics=setup.body.dyn,

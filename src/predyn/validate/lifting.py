@@ -54,7 +54,7 @@ import numpy as np
 import pandas as pd
 
 from predyn.errors import InputError
-from predyn.validate.bands import KEY_FRAMES, r2_keyframes
+from predyn.validate.bands import KEY_FRAMES, r2_keyframes, share_inside
 from predyn.validate.walking import integral_sq_error
 
 __all__ = [
@@ -304,8 +304,7 @@ def compare_determinants(pct, pred, trials, keys=KEY_FRAMES, status="ok"):
             warnings.simplefilter("ignore", RuntimeWarning)
             mean, lo, hi = np.nanmean(m, 0), np.nanmin(m, 0), np.nanmax(m, 0)
         r2 = r2_keyframes(pct, p, pct, mean, keys)
-        use = np.isfinite(p) & np.isfinite(lo) & np.isfinite(hi)
-        share = float(((p[use] >= lo[use]) & (p[use] <= hi[use])).mean()) if use.any() else float("nan")
+        share, n_band = share_inside(pct, p, pct, lo, hi)
         E = integral_sq_error(pct, p, pct, mean, n=len(pct))
         row = {
             "determinant": d,
@@ -316,7 +315,7 @@ def compare_determinants(pct, pred, trials, keys=KEY_FRAMES, status="ok"):
             "r2_keyframes": r2["r2"],
             "r2_pearson_keyframes": r2["r2_pearson"],
             "inside_band_share": share,
-            "n_band_points": int(use.sum()),
+            "n_band_points": n_band,
             "n_trials": len(names),
             "band": f"min-max of {len(names)} trials",
             "reference": "mean of " + ", ".join(names),
