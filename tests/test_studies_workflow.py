@@ -193,7 +193,17 @@ def test_interrupted_run_resumes_without_recomputing(local_run, tmp_path):
             time.sleep(0.2)
         assert proc.poll() is None, "snakemake finished before it could be interrupted:\n" + log.read_text()[-3000:]
         time.sleep(1.0)  # let the next case start
-        os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C: snakemake and its running job
+        # Ctrl-C (snakemake and its running job), again until snakemake reports it: a
+        # signal that lands while no handler listens was lost (measured: the run then
+        # completed, twice in a full test run on this 2-core machine)
+        for _ in range(25):
+            os.killpg(proc.pid, signal.SIGINT)
+            try:
+                proc.wait(timeout=0.2)
+                break
+            except subprocess.TimeoutExpired:
+                if "Terminating processes on user request" in log.read_text():
+                    break
         try:
             proc.wait(timeout=120)
         except subprocess.TimeoutExpired:
