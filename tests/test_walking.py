@@ -79,21 +79,41 @@ def test_ground_reaction_shape_and_momentum(step):
 
 def test_zmp_inside_support_polygon_at_the_constraint_points(step):
     """At every point where the balance constraint is imposed, the ZMP recomputed from the
-    motion (not read from the NLP's rows) is inside its phase's polygon by the margin."""
+    motion (not read from the NLP's rows) is inside its phase's polygon by the margin: the
+    switch margin at the phase's ends, where a contact switches."""
     setup, st, _ = step
     term = next(t for t in setup.terms if t.kind == "zmp_support")
-    nodes = [g.times[:, 0] for g in setup.nlp.groups if g.name.startswith("path_")]
-    u = np.unique(np.concatenate(nodes))
-    from predyn.tasks.wholebody_run import _output_function, _phase_of
+    phases = {ph.name: ph for ph in setup.phases}
+    from predyn.tasks.wholebody_run import _output_function
 
-    for uk in u:
-        ph = _phase_of(setup, uk)
-        y = setup.layout.node_matrix([uk]) @ st["optimal"]["x"]
-        margin = np.asarray(_output_function(setup, ph)(y, st["optimal"]["p"])[10]).item()
-        assert margin >= term.min_margin - 1e-7, (uk, ph.name, margin)
-    # the written table marks the grid points, and the constraint points among them agree
-    z = zmp_table(evaluate_grid(setup, st["optimal"]["x"], st["optimal"]["p"], 101))
-    assert z["inside"].iloc[0]
+    checked = set()
+    for g in setup.nlp.groups:
+        names = {lab.split("@")[1].split("[")[0] for lab in g.labels if lab.startswith("zmp_support@")}
+        if not names:
+            continue
+        ph = phases[names.pop()]
+        out = _output_function(setup, ph)
+        for uk in g.times[:, 0]:
+            y = setup.layout.node_matrix([uk]) @ st["optimal"]["x"]
+            margin = np.asarray(out(y, st["optimal"]["p"])[10]).item()
+            at_switch = np.isclose(uk, ph.start) or np.isclose(uk, ph.end)
+            need = term.switch_margin if at_switch else term.min_margin
+            assert margin >= need - 1e-7, (uk, ph.name, margin)
+            checked.add((ph.name, round(float(uk), 9)))
+    # every phase is held at both ends (the ZMP is continuous, the polygon jumps)
+    for ph in setup.phases[:3]:
+        assert (ph.name, round(ph.start, 9)) in checked and (ph.name, round(ph.end, 9)) in checked, ph.name
+
+
+def test_zmp_inside_support_polygon_on_the_profile_grid(step):
+    """The issue's check on the written table: the ZMP inside its phase's polygon at every
+    point of the 101-point grid, the contact switches (u = alpha, the heel-off) among them."""
+    setup, st, ev = step
+    z = zmp_table(ev)
+    assert z["inside"].all(), z[~z["inside"]].to_string()
+    u = z["time"].to_numpy() / setup.layout.duration
+    for ph in setup.phases[1:3]:
+        assert np.isclose(u, ph.start, atol=1e-9).any(), ph.name
 
 
 def test_knee_at_mid_swing_and_symmetry(step):

@@ -35,7 +35,11 @@ gait:
   beta: 0.5
   source: "Ayyappa E. (1997) Normal human locomotion, part 1: basic concepts and terminology. J Prosthet Orthot 9(1):10-17"
   contacts:  # book Table 7.2
-    double_support: [heel_l, toe_r]
+    # departure from Table 7.2 (trailing foot on its toe only): the trailing ball stays
+    # down until toe-off, as the fore-foot phase left it. With the toe alone the ZMP,
+    # continuous across heel strike, would have to sit exactly on the toe point there
+    # (the only point the fore-foot and double-support polygons share)
+    double_support: [heel_l, ball_r, toe_r]
     rear_foot: [heel_l, ball_l]
     fore_foot: [ball_l, toe_l]
 # the body the limits below are for (the model file's); a case with another `body` scales
@@ -65,8 +69,12 @@ loads:
   # the spine3 frame (the sternum marker is 13 cm in front of it)
   - {name: backpack, frame: spine3_rotation, position_m: [-0.15, 0.05, 0.0], mass_lb: 0.0}
 # node functions in CasADi's virtual machine: compiling them with tcc cost 6 s of build for
-# 1 s saved over the 90 iterations (benchmarks/bench_walking.py, variant compiled)
-transcription: {control_points: 8, between: 0, gauss: 2, phase_points: 3, compile: none}
+# 1 s saved over the 90 iterations (benchmarks/bench_walking.py, variant compiled).
+# The terms that read the dynamics (torque limits, ZMP, friction) are held where the cost
+# evaluates them, at 4 Gauss points per knot interval plus the knots and phase ends: with
+# 3 points per phase on the constraint grid the ZMP left the polygon by up to 1 cm between
+# them (measured on the 101-point profile grid; 4 Gauss points: inside at every point)
+transcription: {control_points: 8, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: none}
 terms:
   - {type: joint_torques, mode: cost, normalise: true}
   - {type: joint_torques, mode: path}
@@ -77,7 +85,9 @@ terms:
     mode: path
     min_height_m: 0.0
     points: [heel_med_r, heel_lat_r, ball_med_r, ball_lat_r, toe_r, heel_med_l, heel_lat_l, ball_med_l, ball_lat_l, toe_l]
-  - {type: zmp_support, mode: path, min_margin_m: 0.01}  # 1 cm inside at the quadrature points
+  # 1 cm inside at the constraint points; on an edge the two polygons of a contact switch
+  # share (the heel edge at toe-off, the ball line at heel-off) at the switch itself
+  - {type: zmp_support, mode: path, min_margin_m: 0.01, switch_margin_m: 0.0}
   - {type: friction, mode: path, mu: 0.6, min_vertical_bw: 0.0}
   - {type: arm_leg_coupling, mode: path}
   - type: self_avoidance
@@ -96,7 +106,9 @@ initial:
     hip_flexion_r: [-15.0, 20.0]
   bump:
     knee_flexion_r: 50.0
-ipopt: {max_iter: 400}
+# METIS ordering in MUMPS: the default (auto) spent 23 of the feasible stage's 25 s in
+# the linear solves, METIS 5 s, same iterations within 2 (measured, this build)
+ipopt: {max_iter: 400, mumps_pivot_order: 5}
 ipopt_feasible: {hessian_approximation: limited-memory}  # bench_walking.py: 18 its, 28 s in all vs 24 its, 56 s exact
 # warm start: keep the feasible point where it is (bounds active at the knee limit)
 # perturb_always_cd: a small regularisation of the constraint block; without it the

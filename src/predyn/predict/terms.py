@@ -18,7 +18,7 @@ fields) and `from_spec`; `TERMS` is the registry the task schema and the builder
 from __future__ import annotations
 
 import fnmatch
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import casadi as ca
 import numpy as np
@@ -58,6 +58,9 @@ class Term:
     # a term that reads the dynamics is evaluated (in path mode) at the quadrature points,
     # where the cost already computes them; kinematic ones on the denser constraint grid
     needs_dynamics = False
+    # a path term that also holds at its phase's end, with its own margin at contact
+    # switches (`at_switch`)
+    closed_phase = False
     schema: dict = field(default_factory=dict, init=False, repr=False)
     mode: str = "path"
     weight: float = 1.0
@@ -237,17 +240,29 @@ class FootClearance(Term):
 @dataclass
 class ZmpSupport(Term):
     """Signed distances (m) of the ZMP inside each edge of the phase's support polygon
-    (the convex hull of its contact points, ordered from the nominal foot placement)."""
+    (the convex hull of its contact points, ordered from the nominal foot placement).
+
+    In path mode it is held on each phase's closed interval: the ZMP is continuous while
+    the polygon jumps at a contact switch, so at the switch it must lie in both polygons
+    (at toe-off on the heel edge, at heel-off on the ball line). There the margin is
+    `switch_margin_m` (default 0: the two polygons may share only an edge)."""
 
     needs_dynamics = True
+    closed_phase = True  # path mode: also at each phase's end (assemble_groups)
     kind = "zmp_support"
-    schema_props = {"min_margin_m": {"type": "number"}}
+    schema_props = {"min_margin_m": {"type": "number"}, "switch_margin_m": {"type": "number"}}
     min_margin: float = 0.0
+    switch_margin: float = 0.0
     order: dict = field(default_factory=dict)  # phase name -> ordered point names
 
     @classmethod
     def from_spec(cls, spec, ctx):
-        return cls(**_common(spec), min_margin=float(spec.get("min_margin_m", 0.0)), order=ctx.task["polygon_order"])
+        return cls(**_common(spec), min_margin=float(spec.get("min_margin_m", 0.0)),
+                   switch_margin=float(spec.get("switch_margin_m", 0.0)), order=ctx.task["polygon_order"])
+
+    def at_switch(self):
+        """This term with the margin of a contact switch (a phase's first and last node)."""
+        return replace(self, min_margin=self.switch_margin)
 
     def value(self, nodes):
         d = nodes[0]

@@ -479,9 +479,13 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end):
             if sub and at.size:
                 groups_out.append(_group(f"path_{ph.name}_{grid}", body, sub, [], ph, at[:, None], np.zeros(at.size), n_p, na))
         path = [t for t in path if t.grid == "all"]
+        # a contact switch: a phase's start, and its end unless the task ends there
+        last = closed_end and ph is phases[-1]
+        start_is_switch = ph.start > 0.0 or not closed_end
         if nodes.size and (path or contact):
             # the first node: touch-down rows with the other path terms; the later ones
-            groups_out.append(_group(f"path_{ph.name}_first", body, contact + path, [], ph, nodes[:1, None], np.zeros(1), n_p, na))
+            groups_out.append(_group(f"path_{ph.name}_first", body, contact + _at_switch(path, start_is_switch), [], ph,
+                                     nodes[:1, None], np.zeros(1), n_p, na))
             if nodes.size > 1 and path:
                 groups_out.append(_group(f"path_{ph.name}", body, path, [], ph, nodes[1:, None], np.zeros(nodes.size - 1), n_p, na))
             if nodes.size > 1 and contact:
@@ -494,12 +498,22 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end):
         if (cost_terms or dyn_terms) and sel.any():
             us, ws = ug[sel], T * wg[sel]
             if dyn_terms:
-                # the phase's ends too (weight 0 in the cost): the quadrature points stop
-                # short of them, where a rest start or end has its largest accelerations
-                last = closed_end and ph is phases[-1]
-                ends = [u for u in (ph.start, ph.end) if (u < ph.end or last) and not np.any(np.isclose(us, u))]
-                us, ws = np.concatenate([us, ends]), np.concatenate([ws, np.zeros(len(ends))])
+                # the knots inside the phase too (weight 0 in the cost): a cubic's
+                # accelerations, and with them the ZMP, have a kink there
+                inner = [u for u in knots if ph.start < u < ph.end and not np.any(np.isclose(us, u))]
+                us, ws = np.concatenate([us, inner]), np.concatenate([ws, np.zeros(len(inner))])
             groups_out.append(_group(f"dynamics_{ph.name}", body, dyn_terms, cost_terms, ph, us[:, None], ws, n_p, na))
+        if dyn_terms:
+            # the phase's ends: the quadrature points stop short of them, where a rest
+            # start or end has its largest accelerations and a contact switches
+            groups_out.append(_group(f"dynamics_{ph.name}_first", body, _at_switch(dyn_terms, start_is_switch), [], ph,
+                                     np.array([[ph.start]]), np.zeros(1), n_p, na))
+            if last:
+                groups_out.append(_group(f"dynamics_{ph.name}_last", body, dyn_terms, [], ph, np.array([[ph.end]]), np.zeros(1), n_p, na))
+        # terms held on the closed phase (the ZMP) at a switch that ends the phase
+        closing = [t.at_switch() for t in path + dyn_terms if t.closed_phase and not last]
+        if closing:
+            groups_out.append(_group(f"path_{ph.name}_end", body, closing, [], ph, np.array([[ph.end]]), np.zeros(1), n_p, na))
     times_named = {"start": 0.0, "end": 1.0}
     for k, t in enumerate(terms):
         if t.mode == "endpoint" or (t.mode == "cost" and t.at is not None):
@@ -508,6 +522,12 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end):
             con, cost = ([t], []) if t.mode == "endpoint" else ([], [t])
             groups_out.append(_group(f"{t.kind}_{k}", body, con, cost, ph, us, np.ones(1), n_p, na))
     return groups_out
+
+
+def _at_switch(terms, is_switch):
+    """The terms of a node at a contact switch: those held on closed phases with their
+    switch margins."""
+    return [t.at_switch() if is_switch and t.closed_phase else t for t in terms]
 
 
 def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
