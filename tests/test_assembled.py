@@ -107,7 +107,7 @@ def test_compiled_node_functions_give_the_virtual_machines_numbers(monkeypatch):
     monkeypatch.setattr(assembled.NativeFunctions, "MIN_INSTRUCTIONS", 0)
     monkeypatch.setattr(assembled.NativeFunctions, "MIN_NODES", 1)
     _, _, cc = _problem(compiler="tcc")
-    assert cc._native.compiler == "tcc" and cc._native.compiled == 4  # Jacobians and Hessians of both groups
+    assert cc._native.compiler == "tcc" and cc._native.compiled == 5  # the path's cost gradient, both groups' Jacobians and Hessians
     rng = np.random.default_rng(1)
     for _ in range(3):
         xv, pv = rng.uniform(-1, 1, lay.n_x), rng.uniform(0.5, 2.0, 2)

@@ -79,8 +79,8 @@ def test_ground_reaction_shape_and_momentum(step):
 
 def test_zmp_inside_support_polygon_at_the_constraint_points(step):
     """At every point where the balance constraint is imposed, the ZMP recomputed from the
-    motion (not read from the NLP's rows) is inside its phase's polygon by the margin: the
-    switch margin at the phase's ends, where a contact switches."""
+    motion (not read from the NLP's rows) is inside its phase's polygon by the margin, and
+    inside both polygons at a contact switch."""
     setup, st, _ = step
     term = next(t for t in setup.terms if t.kind == "zmp_support")
     phases = {ph.name: ph for ph in setup.phases}
@@ -88,21 +88,24 @@ def test_zmp_inside_support_polygon_at_the_constraint_points(step):
 
     checked = set()
     for g in setup.nlp.groups:
-        names = {lab.split("@")[1].split("[")[0] for lab in g.labels if lab.startswith("zmp_support@")}
-        if not names:
+        labels = [lab for lab in g.labels if lab.startswith("zmp_support@")]
+        if not labels:
             continue
-        ph = phases[names.pop()]
-        out = _output_function(setup, ph)
-        for uk in g.times[:, 0]:
-            y = setup.layout.node_matrix([uk]) @ st["optimal"]["x"]
-            margin = np.asarray(out(y, st["optimal"]["p"])[10]).item()
-            at_switch = np.isclose(uk, ph.start) or np.isclose(uk, ph.end)
-            need = term.switch_margin if at_switch else term.min_margin
-            assert margin >= need - 1e-7, (uk, ph.name, margin)
-            checked.add((ph.name, round(float(uk), 9)))
-    # every phase is held at both ends (the ZMP is continuous, the polygon jumps)
-    for ph in setup.phases[:3]:
-        assert (ph.name, round(ph.start, 9)) in checked and (ph.name, round(ph.end, 9)) in checked, ph.name
+        # a switch's rows name both phases ("switch <ending>/<starting>"): inside both
+        # polygons there, by 0; elsewhere inside the node's own by the margin
+        own = labels[0].split("@")[1].split("[")[0]
+        sw = labels[0].split("switch ")[1].split()[0].split("/") if "switch " in labels[0] else None
+        for name in sw or [own]:
+            out = _output_function(setup, phases[name])
+            for uk in g.times[:, 0]:
+                y = setup.layout.node_matrix([uk]) @ st["optimal"]["x"]
+                margin = np.asarray(out(y, st["optimal"]["p"])[10]).item()
+                assert margin >= (0.0 if sw else term.min_margin) - 1e-7, (uk, name, margin)
+                checked.add((name, round(float(uk), 9)))
+    # every phase is held at both ends (the ZMP is continuous, the polygon jumps); the
+    # start's double support at the heel strike u = 1, its mirror
+    ends = {(ph.name, round(u, 9)) for ph in setup.phases[:3] for u in (ph.start, ph.end)} - {(setup.phases[0].name, 0.0)}
+    assert ends | {("heel_strike", 1.0)} <= checked, sorted(ends - checked)
 
 
 def test_zmp_inside_support_polygon_on_the_profile_grid(step):

@@ -85,9 +85,9 @@ terms:
     mode: path
     min_height_m: 0.0
     points: [heel_med_r, heel_lat_r, ball_med_r, ball_lat_r, toe_r, heel_med_l, heel_lat_l, ball_med_l, ball_lat_l, toe_l]
-  # 1 cm inside at the constraint points; on an edge the two polygons of a contact switch
-  # share (the heel edge at toe-off, the ball line at heel-off) at the switch itself
-  - {type: zmp_support, mode: path, min_margin_m: 0.01, switch_margin_m: 0.0}
+  # 1 cm inside at the constraint points; at a contact switch inside both polygons, on the
+  # edge they share (the heel edge at toe-off, the ball line at heel-off)
+  - {type: zmp_support, mode: path, min_margin_m: 0.01}
   - {type: friction, mode: path, mu: 0.6, min_vertical_bw: 0.0}
   - {type: arm_leg_coupling, mode: path}
   - type: self_avoidance

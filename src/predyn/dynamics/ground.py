@@ -77,16 +77,19 @@ def support_margins(zx, zz, vertices):
     """Signed distances (m) of the ZMP inside each edge of a convex polygon (vertices:
     list of (x, z) in counter-clockwise order seen from above, i.e. from +Y, for which the
     book's test (r_i x Gamma_i) . n_up <= 0 holds inside). Positive inside."""
-    out = []
     n = len(vertices)
-    lib = ca if any(isinstance(v, (ca.SX, ca.MX)) for v in (zx, zz, *[c for p in vertices for c in p])) else np
-    for i in range(n):
-        (x0, z0), (x1, z1) = vertices[i], vertices[(i + 1) % n]
-        gx, gz = x1 - x0, z1 - z0
-        rx, rz = zx - x0, zz - z0
-        # (r x Gamma) . y = r_z Gamma_x - r_x Gamma_z ; <= 0 inside  ->  margin = -that / |Gamma|
-        out.append(-(rz * gx - rx * gz) / lib.sqrt(gx**2 + gz**2))
-    return out
+    return [edge_margin(zx, zz, vertices[i], vertices[(i + 1) % n]) for i in range(n)]
+
+
+def edge_margin(zx, zz, a, b):
+    """Signed distance (m) of the point (zx, zz) to the left of the edge a -> b (each
+    (x, z)) seen from +Y: positive inside a counter-clockwise polygon with that edge."""
+    (x0, z0), (x1, z1) = a, b
+    lib = ca if any(isinstance(v, (ca.SX, ca.MX)) for v in (zx, zz, x0, z0, x1, z1)) else np
+    gx, gz = x1 - x0, z1 - z0
+    rx, rz = zx - x0, zz - z0
+    # (r x Gamma) . y = r_z Gamma_x - r_x Gamma_z ; <= 0 inside  ->  margin = -that / |Gamma|
+    return -(rz * gx - rx * gz) / lib.sqrt(gx**2 + gz**2)
 
 
 def order_counter_clockwise(points_xz):

@@ -236,19 +236,22 @@ class AssembledNLP:
             outs = fun(y1, p1)
             g1, c1 = outs[0], outs[1]
             r1 = outs[2] if len(outs) > 2 else None
-            # values and first derivatives as separate calls: f and g alone (the line
-            # search) then skip the Jacobian. Values stay in the virtual machine: nlpsol
-            # differentiates f and g (compiled code has no derivatives), and they are cheap
+            # values, the cost gradient and the constraint Jacobian as separate calls: f
+            # and g alone (the line search) skip the derivatives, and grad_f does not
+            # evaluate the Jacobian (a whole-body node's is 7x its gradient: measured).
+            # Values stay in the virtual machine: nlpsol differentiates f and g (compiled
+            # code has no derivatives), and they are cheap
             fv = ca.Function(f"{grp.name}_val", [y1, p1], [g1, c1])
-            fj = self._native(ca.Function(f"{grp.name}_jac", [y1, p1], [ca.jacobian(g1, y1), ca.gradient(c1, y1)]), N)
             G, C = fv.map(N)(Y, P)
-            Jm, Gc = fj.map(N)(Y, P)
             w = ca.DM(np.asarray(grp.weights, float)).T
             f = f + ca.dot(C, w)
-            grad = grad + ca.mtimes(Adm.T, ca.vec(Gc * ca.repmat(w, n_y, 1)))
+            if not c1.is_zero():  # a group with a cost term
+                fc = self._native(ca.Function(f"{grp.name}_grad", [y1, p1], [ca.gradient(c1, y1)]), N)
+                grad = grad + ca.mtimes(Adm.T, ca.vec(fc.map(N)(Y, P) * ca.repmat(w, n_y, 1)))
             if grp.n_g:
+                fj = self._native(ca.Function(f"{grp.name}_jac", [y1, p1], [ca.jacobian(g1, y1)]), N)
                 gs.append(ca.vec(G))
-                jacs.append(ca.mtimes(_blockdiag(Jm, n_y, N), Adm))
+                jacs.append(ca.mtimes(_blockdiag(fj.map(N)(Y, P), n_y, N), Adm))
             self._blocks.append((grp, Adm, Y, P, w, y1, p1, g1, c1, r1))
         g = ca.vertcat(*gs) if gs else ca.MX(0, 1)
         J = ca.vertcat(*jacs) if jacs else ca.MX(0, nx)

@@ -244,34 +244,58 @@ class ZmpSupport(Term):
 
     In path mode it is held on each phase's closed interval: the ZMP is continuous while
     the polygon jumps at a contact switch, so at the switch it must lie in both polygons
-    (at toe-off on the heel edge, at heel-off on the ball line). There the margin is
-    `switch_margin_m` (default 0: the two polygons may share only an edge)."""
+    (`at_switch`): the edges of both, an edge the two share in opposite directions (the
+    heel edge at toe-off, the ball line at heel-off) as one equality, and only the
+    smaller polygon's edges where one's contacts include the other's (heel strike)."""
 
     needs_dynamics = True
     closed_phase = True  # path mode: also at each phase's end (assemble_groups)
     kind = "zmp_support"
-    schema_props = {"min_margin_m": {"type": "number"}, "switch_margin_m": {"type": "number"}}
+    schema_props = {"min_margin_m": {"type": "number"}}
     min_margin: float = 0.0
-    switch_margin: float = 0.0
     order: dict = field(default_factory=dict)  # phase name -> ordered point names
+    switch: tuple | None = None  # (phase ending, phase starting or None) at a switch
 
     @classmethod
     def from_spec(cls, spec, ctx):
-        return cls(**_common(spec), min_margin=float(spec.get("min_margin_m", 0.0)),
-                   switch_margin=float(spec.get("switch_margin_m", 0.0)), order=ctx.task["polygon_order"])
+        return cls(**_common(spec), min_margin=float(spec.get("min_margin_m", 0.0)), order=ctx.task["polygon_order"])
 
-    def at_switch(self):
-        """This term with the margin of a contact switch (a phase's first and last node)."""
-        return replace(self, min_margin=self.switch_margin)
+    def at_switch(self, ending, starting=None):
+        """This term at a contact switch from phase `ending` to `starting` (names)."""
+        return replace(self, switch=(ending, starting))
+
+    def _edges(self, name):
+        o = self.order[name]
+        return [(o[k], o[(k + 1) % len(o)]) for k in range(len(o))]
+
+    def switch_rows(self):
+        """[(edge (point a, point b), equality?)] of the ZMP in both polygons of a switch."""
+        a, b = self.switch
+        ea, eb = self._edges(a), self._edges(b) if b else []
+        if b and set(self.order[a]) <= set(self.order[b]):
+            eb = []  # contacts only added: the ending polygon lies inside the new one
+        elif b and set(self.order[b]) <= set(self.order[a]):
+            ea = []
+        rows = [(e, e[::-1] in eb) for e in ea]
+        return rows + [(e, False) for e in eb if e not in ea and e[::-1] not in ea]
 
     def value(self, nodes):
         d = nodes[0]
         zx, zz, _ = d.zmp
-        verts = [(d.position(n)[0], d.position(n)[2]) for n in self.order[d.phase.name]]
-        return ca.vertcat(*ground.support_margins(zx, zz, verts))
+        xz = lambda n: (d.position(n)[0], d.position(n)[2])  # noqa: E731
+        edges = [e for e, _ in self.switch_rows()] if self.switch else self._edges(d.phase.name)
+        return ca.vertcat(*[ground.edge_margin(zx, zz, xz(p), xz(q)) for p, q in edges])
 
     def bounds(self, nodes):
-        return self.min_margin, np.inf, 1.0
+        if not self.switch:
+            return self.min_margin, np.inf, 1.0
+        eq = np.array([e for _, e in self.switch_rows()])
+        return np.zeros(eq.size), np.where(eq, 0.0, np.inf), 1.0
+
+    def labels(self, n):
+        if not self.switch:
+            return super().labels(n)
+        return [f"switch {self.switch[0]}/{self.switch[1]} {p}-{q}" + (" on" if eq else "") for (p, q), eq in self.switch_rows()]
 
 
 @dataclass

@@ -354,8 +354,10 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
             xz.append((npos[p][0] + shift, npos[p][2]))
         order = ground.order_counter_clockwise(xz)
         polygon_order[ph.name] = [pts[i] for i in order]
-    # the heel-strike instant mirrors the start (the mirror reverses the orientation)
-    polygon_order["heel_strike"] = [_mirror_name(p) for p in reversed(polygon_order[phases[0].name])]
+    # the heel-strike instant mirrors the start (the mirror reverses the orientation); a
+    # stride ends as it starts
+    first = polygon_order[phases[0].name]
+    polygon_order["heel_strike"] = list(first) if steps == 2 else [_mirror_name(p) for p in reversed(first)]
     ctx_task = {"mirror": mirror, "polygon_order": polygon_order, "targets": targets}
     ctx = TermContext(model, body, params, ctx_task, str(path), actuated_names, tl)
     terms = []
@@ -382,7 +384,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
 
     trc = case["transcription"]
     layout = Layout(tuple(act_names), int(trc["control_points"]), T)
-    groups_out = assemble_groups(body, layout, phases, terms, trc, params, closed_end=False)
+    groups_out = assemble_groups(body, layout, phases, terms, trc, params, closed_end=False, end_phase="heel_strike")
 
     lbx, ubx = control_point_bounds(model, active, frozen, layout)
     opts = {f"ipopt.{k}": v for k, v in case.get("ipopt", {}).items()}
@@ -423,13 +425,14 @@ def name_cost_terms(terms, params):
         params.add(f"cost_scale:{t.name}", 1.0)
 
 
-def assemble_groups(body, layout, phases, terms, trc, params, closed_end):
+def assemble_groups(body, layout, phases, terms, trc, params, closed_end, end_phase=None):
     """Node groups of a whole-body problem over `layout`: per phase, its path terms at the
     constraint points (knots, `between` points per knot interval, the phase bounds and
     `phase_points` inside each phase; contact rows as touch-down then hold), its cost terms
     at the Gauss points, and each endpoint term (and cost term with `at`) at its times.
     A phase holds [start, end); with `closed_end` the last one holds u = 1 too (a task
-    without a mirror condition at T)."""
+    without a mirror condition at T); else u = 1 is a contact switch into the phase named
+    `end_phase` (walking's heel strike)."""
     name_cost_terms(terms, params)
     n_p = params.size
     spline = layout.spline
@@ -460,7 +463,11 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end):
 
     na = len(body.active)
     at_quad = trc.get("dynamic_constraints", "grid") == "quadrature"
-    for ph in phases:
+    for k_ph, ph in enumerate(phases):
+        # the phase ending where this one starts: terms held on closed phases (the ZMP)
+        # take both phases' rows at this first node
+        prev = phases[k_ph - 1] if k_ph > 0 and np.isclose(phases[k_ph - 1].end, ph.start) else None
+        periodic_start = ph.start == 0.0 and not closed_end
         # path terms at the constraint points; with `dynamic_constraints: quadrature` the
         # ones reading the dynamics go to the quadrature points instead, where the cost
         # computes the dynamics anyway
@@ -479,12 +486,10 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end):
             if sub and at.size:
                 groups_out.append(_group(f"path_{ph.name}_{grid}", body, sub, [], ph, at[:, None], np.zeros(at.size), n_p, na))
         path = [t for t in path if t.grid == "all"]
-        # a contact switch: a phase's start, and its end unless the task ends there
         last = closed_end and ph is phases[-1]
-        start_is_switch = ph.start > 0.0 or not closed_end
         if nodes.size and (path or contact):
             # the first node: touch-down rows with the other path terms; the later ones
-            groups_out.append(_group(f"path_{ph.name}_first", body, contact + _at_switch(path, start_is_switch), [], ph,
+            groups_out.append(_group(f"path_{ph.name}_first", body, contact + _at_start(path, prev, ph, periodic_start), [], ph,
                                      nodes[:1, None], np.zeros(1), n_p, na))
             if nodes.size > 1 and path:
                 groups_out.append(_group(f"path_{ph.name}", body, path, [], ph, nodes[1:, None], np.zeros(nodes.size - 1), n_p, na))
@@ -506,14 +511,16 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end):
         if dyn_terms:
             # the phase's ends: the quadrature points stop short of them, where a rest
             # start or end has its largest accelerations and a contact switches
-            groups_out.append(_group(f"dynamics_{ph.name}_first", body, _at_switch(dyn_terms, start_is_switch), [], ph,
+            groups_out.append(_group(f"dynamics_{ph.name}_first", body, _at_start(dyn_terms, prev, ph, periodic_start), [], ph,
                                      np.array([[ph.start]]), np.zeros(1), n_p, na))
             if last:
                 groups_out.append(_group(f"dynamics_{ph.name}_last", body, dyn_terms, [], ph, np.array([[ph.end]]), np.zeros(1), n_p, na))
-        # terms held on the closed phase (the ZMP) at a switch that ends the phase
-        closing = [t.at_switch() for t in path + dyn_terms if t.closed_phase and not last]
-        if closing:
-            groups_out.append(_group(f"path_{ph.name}_end", body, closing, [], ph, np.array([[ph.end]]), np.zeros(1), n_p, na))
+        # a periodic task's switch at u = 1 (walking's heel strike, into `end_phase`;
+        # the symmetry ties u = 0 to it)
+        if ph is phases[-1] and not closed_end:
+            closing = [t.at_switch(ph.name, end_phase) for t in path + dyn_terms if t.closed_phase]
+            if closing:
+                groups_out.append(_group(f"path_{ph.name}_end", body, closing, [], ph, np.array([[ph.end]]), np.zeros(1), n_p, na))
     times_named = {"start": 0.0, "end": 1.0}
     for k, t in enumerate(terms):
         if t.mode == "endpoint" or (t.mode == "cost" and t.at is not None):
@@ -524,10 +531,13 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end):
     return groups_out
 
 
-def _at_switch(terms, is_switch):
-    """The terms of a node at a contact switch: those held on closed phases with their
-    switch margins."""
-    return [t.at_switch() if is_switch and t.closed_phase else t for t in terms]
+def _at_start(terms, prev, phase, periodic_start):
+    """The terms at a phase's first node: those held on closed phases at the switch from
+    `prev` (the rows of both phases), or left out at a periodic task's u = 0 (held at
+    u = 1, which the symmetry or cycle ties to it)."""
+    if periodic_start:
+        return [t for t in terms if not t.closed_phase]
+    return [t.at_switch(prev.name, phase.name) if prev is not None and t.closed_phase else t for t in terms]
 
 
 def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
