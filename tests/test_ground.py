@@ -117,3 +117,26 @@ def test_double_support_split_keeps_the_wrench():
     # nearer foot carries more
     sa, sb = ground.split_shares(0.15, -0.08, a, b)
     assert sa > 0.8
+
+
+def test_zmp_rows_at_a_contact_switch():
+    """A switch's rows hold the ZMP in both polygons: an edge the two share in opposite
+    directions becomes one equality, the others stay inequalities, and where the new
+    phase only adds contacts the ending polygon's own edges are the rows."""
+    from predyn.predict.terms import ZmpSupport
+
+    # rear: heel edge h1-h2 behind, ball edge b1-b2 in front; heel strike side: a polygon
+    # behind the heel edge (t: the trailing toe), counter-clockwise seen from +Y
+    order = {"rear": ["h1", "b1", "b2", "h2"], "ds": ["t1", "t2", "h1", "h2"], "ds_more": ["h1", "b1", "b2", "h2", "x"]}
+    term = ZmpSupport(order=order)
+    rows = term.at_switch("ds", "rear").switch_rows()
+    shared = [e for e, eq in rows if eq]
+    assert shared == [("h1", "h2")]  # ds's h1 -> h2 is rear's h2 -> h1
+    edges = [e for e, _ in rows]
+    assert len(edges) == len(set(edges)) == 4 + 4 - 1 and ("h2", "h1") not in edges
+    # contacts only added (rear's points inside ds_more's): rear's edges alone
+    assert [e for e, _ in term.at_switch("rear", "ds_more").switch_rows()] == term._edges("rear")
+    assert [e for e, _ in term.at_switch("ds_more", "rear").switch_rows()] == term._edges("rear")
+    # the bounds: the equality is [0, 0], the rest [0, inf)
+    lo, hi, _ = term.at_switch("ds", "rear").bounds(None)
+    assert np.all(lo == 0.0) and np.sum(hi == 0.0) == 1 and np.sum(np.isinf(hi)) == len(rows) - 1

@@ -143,6 +143,14 @@ def test_summary_and_warm_start_by_name(step):
     opt = rows[1]
     assert opt["body_mass_kg"] == pytest.approx(setup.model.total_mass)
     assert opt["speed_m_s"] == 1.2 and opt["step_length_m"] == 0.6 and opt["T"] == pytest.approx(0.5)
+    # the grid checks: ZMP share as the table's, |tau| / limit from the task file's limits
+    assert opt["zmp_inside_share"] == pytest.approx(zmp_table(ev)["inside"].mean())
+    jt = next(t for t in setup.terms if t.kind == "joint_torques" and t.mode == "path")
+    ratio = np.abs(ev["tau"][setup.body.actuated]) / np.asarray(jt.limits)[:, None]
+    assert opt["max_torque_limit_ratio"] == pytest.approx(ratio.max())
+    assert opt["max_torque_limit_ratio_dof"] == jt.dof_names[int(np.argmax(ratio.max(axis=1)))]
+    # held at the constraint points; between them within 2 %
+    assert opt["max_torque_limit_ratio"] < 1.02
     named = named_trajectory(setup, st["feasible"]["x"])
     np.testing.assert_array_equal(map_named(setup, named), st["feasible"]["x"])
     bad = dict(named, dof_names=list(named["dof_names"])[:-1] + ["elbow_flexion_x"])

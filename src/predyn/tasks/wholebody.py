@@ -173,11 +173,21 @@ class WholeBodySetup:
         return initial_guess(self)
 
     # -- outputs beyond the common tables (predyn.tasks.wholebody_run.write_case) ----------
-    summary_units = {"speed_m_s": "m/s", "step_length_m": "m"}
+    summary_units = {"speed_m_s": "m/s", "step_length_m": "m", "zmp_inside_share": "", "min_zmp_margin_m": "m",
+                     "max_torque_limit_ratio": "", "max_torque_limit_ratio_dof": ""}
 
     def summary_measures(self, ev):
-        """Task-specific checks of a solved stage on the profile grid (summary columns)."""
-        return {}
+        """Checks of a solved stage on the profile grid (summary columns): the share of
+        points with the ZMP inside its phase's polygon, the smallest margin, and the
+        largest |tau| / torque limit over the actuated DOFs (the limits are held at the
+        constraint points only) with its DOF."""
+        out = {"zmp_inside_share": float(np.mean(ev["margin"] >= -1e-6)), "min_zmp_margin_m": float(np.min(ev["margin"]))}
+        if any(e[0] == "torque_limit" for e in self.params.entries):
+            act = self.body.actuated
+            ratio = np.abs(ev["tau"][act]) / np.asarray(ev["p"][self.params.slice("torque_limit")])[:, None]
+            k = int(np.argmax(np.max(ratio, axis=1)))
+            out.update(max_torque_limit_ratio=float(ratio.max()), max_torque_limit_ratio_dof=self.model.dof_names[act[k]])
+        return out
 
     def extra_tables(self, ev):
         """{output name: (DataFrame, units)} written beside the common tables."""
