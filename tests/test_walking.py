@@ -186,6 +186,23 @@ def test_written_tables_follow_the_contract(step, tmp_path):
     assert len(scal) >= 2 * 101 - 1  # two steps on one timeline
 
 
+def test_a_failed_case_is_written_as_an_answer(step, tmp_path):
+    """Both stages failed (an infeasible brace): the tables are written, the grid checks'
+    columns present and empty, the summary saying which stage failed."""
+    from predyn.io import read_table
+    from predyn.tasks.wholebody_run import case_metadata, write_case
+
+    setup, st, _ = step
+    failed = [(name, dict(r, success=False, status="Infeasible_Problem_Detected")) for name, r in st.items()]
+    out = {k: tmp_path / f"{k}.parquet" for k in ("summary", "profiles", "grf", "zmp", "feasible_x")}
+    write_case(setup, failed, out, case_metadata(setup, {}, "config/tasks/walking.yaml"))
+    summary, units, meta = read_table(out["summary"])
+    assert not summary["success"].any() and "failed" in meta["solution_stage"]
+    for col in setup.summary_units:
+        assert col in summary.columns and col in units
+    assert summary["zmp_inside_share"].isna().all() and summary["objective"].isna().all()
+
+
 def test_the_symmetric_step_is_a_solution_of_the_stride(step):
     """Case `stride` (two steps, cyclic, no mirror symmetry): the optimal step followed by
     its mirror image is exactly a spline of the stride's (knots twice the step's; C2 at T

@@ -58,8 +58,8 @@ class Term:
     # a term that reads the dynamics is evaluated (in path mode) at the quadrature points,
     # where the cost already computes them; kinematic ones on the denser constraint grid
     needs_dynamics = False
-    # a path term that also holds at its phase's end, with its own margin at contact
-    # switches (`at_switch`)
+    # a path term that also holds at its phase's end: at a contact switch the rows of
+    # both phases (`at_switch`)
     closed_phase = False
     schema: dict = field(default_factory=dict, init=False, repr=False)
     mode: str = "path"

@@ -197,6 +197,9 @@ def summary_rows(setup, stages, ev_by_stage):
             "objective_terms": "constant" if stage == "feasible" else "+".join(f"{t.weight:g}*{t.name}" for t in setup.terms if t.mode == "cost"),
             **(setup.summary_measures(ev) if ok and ev is not None else {}),
         })
+        # a failed stage has no grid checks: the columns stay, empty
+        for k in setup.summary_units:
+            rows[-1].setdefault(k, float("nan"))
     return rows
 
 
