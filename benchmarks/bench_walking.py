@@ -90,7 +90,7 @@ def main():
     print(med[["case", "variant", "build_s", "solve_s", "iterations", "wall_s", "wall_ratio_to_default", "zmp_inside_share"]].to_string(index=False))
     out = REPO / "results" / "benchmarks" / "walking.parquet"
     out.parent.mkdir(parents=True, exist_ok=True)
-    units = {"build_s": "s", "solve_s": "s", "feasible_solve_s": "s", "optimal_solve_s": "s", "wall_s": "s", "objective": "s"}
+    units = {"build_s": "s", "solve_s": "s", "feasible_solve_s": "s", "optimal_solve_s": "s", "wall_s": "s", "objective": "s", "zmp_inside_share": ""}
     write_table(out, df, units, {"benchmark": "walking", "cpu_count": os.cpu_count(), "openblas_threads": os.environ.get("OPENBLAS_NUM_THREADS", "")})
     print(f"wrote {out}")
 

@@ -106,8 +106,9 @@ initial:
     hip_flexion_r: [-15.0, 20.0]
   bump:
     knee_flexion_r: 50.0
-# METIS ordering in MUMPS: the default (auto) spent 23 of the feasible stage's 25 s in
-# the linear solves, METIS 5 s, iterations 26-32 against 30 (measured on this build)
+# METIS ordering in MUMPS: on an earlier build of this step the default (auto) spent 23
+# of the feasible stage's 25 s in the linear solves, METIS 5 s; on this one both take
+# 28 s in all (bench_walking.py, variant mumps_default_order)
 ipopt: {max_iter: 400, mumps_pivot_order: 5}
 ipopt_feasible: {hessian_approximation: limited-memory}  # bench_walking.py: 18 its, 28 s in all vs 24 its, 56 s exact
 # warm start: keep the feasible point where it is (bounds active at the knee limit)
