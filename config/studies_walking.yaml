@@ -4,11 +4,14 @@
 # results/studies/<name>/<parameter>=<value>/ and the comparison table
 # results/studies/_aggregate/<name>/comparison.parquet (+ figure outcomes.png).
 # warm_start: previous solves the values in their listed order, each from the solution of
-# the one before it (a continuation; from one guess each, 60 lb landed in another local
-# optimum than its neighbours: its peak vertical GRF below 40 lb's)
+# the one before it (a continuation); guess (the default) solves each from the task's guess,
+# independently (in parallel).
 wholebody_studies:
-  # a downward point load (lb) on the back (the task's `backpack` load, behind the chest)
-  - {name: walking_backpack, task: config/tasks/walking.yaml, case: step, parameter: backpack_lb, values: [0, 20, 40, 60, 80], warm_start: previous}
+  # a downward point load (lb) on the back (the task's `backpack` load, behind the chest).
+  # Each from the guess: with the ZMP held at every switch, a continuation from 20 lb found
+  # flatter-GRF optima at 40 and 60 lb (1-2 % lower effort, peak vertical GRF 1208 N at
+  # 40 lb against 1299 N at 20 lb), the guess a monotone family (measured, Dec 2026)
+  - {name: walking_backpack, task: config/tasks/walking.yaml, case: step, parameter: backpack_lb, values: [0, 20, 40, 60, 80], warm_start: guess}
   # a knee brace: the largest knee flexion allowed (deg); below the 55-65 deg mid-swing
   # clearance the step is infeasible, which the table records as the answer
   - {name: walking_knee_brace, task: config/tasks/walking.yaml, case: step, parameter: knee_flexion_max_deg, values: [138, 70, 60, 50], warm_start: previous}
