@@ -32,7 +32,7 @@ sys.path.insert(0, str(REPO / "src"))
 
 from predyn.io import write_table  # noqa: E402
 from predyn.tasks.wholebody import build_wholebody_case, load_wholebody_task  # noqa: E402
-from predyn.tasks.wholebody_run import evaluate_grid, solve_stages  # noqa: E402
+from predyn.tasks.wholebody_run import evaluate_grid, solve_stages, zmp_checks  # noqa: E402
 
 VARIANTS = {
     "default": {},
@@ -69,7 +69,7 @@ def main():
                 wall = time.perf_counter() - t0
                 st = dict(stages)
                 # the answer's check on the output grid (not timed): ZMP inside its polygon
-                ev = evaluate_grid(setup, st["optimal"]["x"], st["optimal"]["p"], 101)
+                zmp = zmp_checks(evaluate_grid(setup, st["optimal"]["x"], st["optimal"]["p"], 101))
                 row = {"case": case, "variant": variant, "repeat": rep, "n_variables": setup.nlp.n_variables,
                        "n_constraints": setup.nlp.n_constraints, "build_s": setup.build_s,
                        "solve_s": st["feasible"]["solve_s"] + st["optimal"]["solve_s"],
@@ -78,7 +78,7 @@ def main():
                        "feasible_iterations": st["feasible"]["iterations"], "optimal_iterations": st["optimal"]["iterations"],
                        "status": st["optimal"]["status"], "feasible_status": st["feasible"]["status"],
                        "objective": st["optimal"]["objective"], "wall_s": wall,
-                       "zmp_inside_share": float(np.mean(ev["margin"] >= -1e-6))}
+                       "zmp_inside_share": zmp["zmp_inside_share"]}
                 rows.append(row)
                 print(f"{case:10} {variant:17} {row['n_variables']:5d} var {row['n_constraints']:5d} con  build {row['build_s']:6.1f} s  "
                       f"solve {row['solve_s']:6.1f} s ({row['feasible_iterations']}+{row['optimal_iterations']} it)  "

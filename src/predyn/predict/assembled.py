@@ -139,13 +139,6 @@ def _blockdiag(mat, n_cols, n):
     return ca.diagcat(*ca.horzsplit(mat, n_cols)) if n > 1 else mat
 
 
-def active_cache_dir():
-    from predyn.predict.cache import active_cache
-
-    cache = active_cache()
-    return None if cache is None else cache.dir
-
-
 class NativeFunctions:
     """Node groups' Jacobian and Hessian functions as compiled code: tcc compiles a
     whole-body node's Hessian (600k instructions; 1.6 s of code generation before) in
@@ -178,9 +171,11 @@ class NativeFunctions:
         if self._dir is None:
             import tempfile
 
-            cache = active_cache_dir()
+            from predyn.predict.cache import active_cache
+
+            cache = active_cache()
             if cache is not None:
-                self._dir = Path(cache) / "node_functions"
+                self._dir = Path(cache.dir) / "node_functions"
             else:
                 self._tmp = tempfile.TemporaryDirectory(prefix="predyn_nodes_")
                 self._dir = Path(self._tmp.name)

@@ -39,6 +39,9 @@ class Parameters:
     def size(self):
         return sum(e[1] for e in self.entries)
 
+    def __contains__(self, name):
+        return any(e[0] == name for e in self.entries)
+
     def slice(self, name):
         k = 0
         for n, size, _, _ in self.entries:

@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 
 from predyn.predict.evaluation import NodeData
+from predyn.tasks.wholebody_run import zmp_checks
 
 G = 9.8062
 LIFT_DETERMINANTS = (("hip_flexion_r", "hip flexion"), ("knee_flexion_r", "knee flexion"), ("ankle_dorsiflexion_r", "ankle dorsiflexion"),
@@ -94,7 +95,7 @@ def summary_measures(setup, ev):
 
     moment = moment_on_grid(setup.box, ev["t"], ev["box_centre"], ev["box_rotation"])
     return {"max_box_moment_Nm": float(np.max(np.linalg.norm(moment, axis=0))), "max_grip_error_m": grip_errors(setup, ev), "min_box_clearance_m": dist, "min_box_clearance_at": where,
-            "zmp_inside_share": float(np.mean(ev["margin"] >= -1e-6)), "min_zmp_margin_m": float(np.min(ev["margin"])),
+            **zmp_checks(ev),
             "peak_grf_vertical_bw": float(np.max(ev["grf"]["r"][0][1] + ev["grf"]["l"][0][1]) / bw)}
 
 

@@ -181,8 +181,10 @@ class WholeBodySetup:
         points with the ZMP inside its phase's polygon, the smallest margin, and the
         largest |tau| / torque limit over the actuated DOFs (the limits are held at the
         constraint points only) with its DOF."""
-        out = {"zmp_inside_share": float(np.mean(ev["margin"] >= -1e-6)), "min_zmp_margin_m": float(np.min(ev["margin"]))}
-        if any(e[0] == "torque_limit" for e in self.params.entries):
+        from predyn.tasks.wholebody_run import zmp_checks
+
+        out = zmp_checks(ev)
+        if "torque_limit" in self.params:
             act = self.body.actuated
             ratio = np.abs(ev["tau"][act]) / np.asarray(ev["p"][self.params.slice("torque_limit")])[:, None]
             k = int(np.argmax(np.max(ratio, axis=1)))

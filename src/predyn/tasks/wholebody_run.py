@@ -171,9 +171,18 @@ def grf_table(ev):
     return pd.concat(frames, ignore_index=True).sort_values(["time", "foot"], kind="stable").reset_index(drop=True)
 
 
-def zmp_table(ev, tol=1e-6):
+ZMP_INSIDE_TOL = 1e-6  # m: a grid point's ZMP counts as inside within this of an edge
+
+
+def zmp_table(ev, tol=ZMP_INSIDE_TOL):
     return pd.DataFrame({"time": ev["t"], "x": ev["zmp"][0], "z": ev["zmp"][1], "inside": ev["margin"] >= -tol, "margin": ev["margin"],
                          "phase": ev["phase"]})
+
+
+def zmp_checks(ev):
+    """Summary columns of the ZMP on an evaluated grid: the share of points inside their
+    phase's polygon and the smallest margin (m)."""
+    return {"zmp_inside_share": float(np.mean(ev["margin"] >= -ZMP_INSIDE_TOL)), "min_zmp_margin_m": float(np.min(ev["margin"]))}
 
 
 def summary_rows(setup, stages, ev_by_stage):
