@@ -16,20 +16,38 @@ PELVIS = (("pelvis_tilt", "pelvic tilt (anterior -)"), ("pelvis_list", "pelvic l
 
 
 def stride(setup, ev, key):
-    """(t over 2T, the left side's curve over its stride): step 1 left, then the
-    mirrored step's values (the right side of step 1) for step 2."""
+    """(t over 2T, a DOF's curve over the stride): step 1 as predicted, then the mirrored
+    step for step 2: the mirror DOF's values (a left DOF takes the right side's values of
+    step 1) with the sign the task's symmetry gives it (`symmetry.negate`: pelvic list
+    and rotation, lateral/rotational spine and neck DOFs change sign; pelvis_tx of `q`
+    advanced by one step length), as `wholebody_run.mirror_full` builds the next step."""
+    from predyn.predict.terms import glob_match
+    from predyn.tasks.wholebody import _mirror_name
+
     names = setup.model.dof_names
     T = setup.layout.duration
     if int(setup.gait.get("steps", 1)) == 2:  # already a stride
         return ev["t"], lambda dof: ev[key][names.index(dof)]
     t = np.concatenate([ev["t"], ev["t"][1:] + T])
+    neg = setup.task.data.get("symmetry", {}).get("negate", [])
 
     def side(dof):
         a = ev[key][names.index(dof)]
-        b = ev[key][names.index(dof[:-2] + "_r")] if dof.endswith("_l") else a
+        sign = -1.0 if glob_match([dof], neg) else 1.0
+        b = sign * np.asarray(ev[key][names.index(_mirror_name(dof))], float)
+        if key == "q" and dof == "pelvis_tx":
+            b = b + float(setup.gait["step_length_m"])
         return np.concatenate([a, b[1:]])
 
     return t, side
+
+
+def determinant_curves(setup, ev):
+    """The curves determinants.png draws: (% stride, {dof: angle [deg]}) for the left
+    hip, knee and ankle (`<determinant>_l`) and the pelvis DOFs of PELVIS."""
+    t, side = stride(setup, ev, "q")
+    dofs = [d + "_l" for d in DETERMINANTS] + [d for d, _ in PELVIS]
+    return 100 * t / t[-1], {d: np.rad2deg(side(d)) for d in dofs}
 
 
 def walking_figures(setup, ev, rows, directory):
@@ -63,16 +81,15 @@ def walking_figures(setup, ev, rows, directory):
     save_figure(fig, d / "stick.png")
 
     # determinants over a stride (left side)
-    t, side = stride(setup, ev, "q")
+    pct, curves = determinant_curves(setup, ev)
     fig = Figure(figsize=(10, 7))
     axs = fig.subplots(2, 3)
-    pct = 100 * t / t[-1]
     for ax, det in zip(axs[0], DETERMINANTS):
-        ax.plot(pct, np.rad2deg(side(det + "_l")))
+        ax.plot(pct, curves[det + "_l"])
         ax.set_title(det.replace("_", " "))
         ax.set_ylabel("angle [deg]")
     for ax, (dof, label) in zip(axs[1], PELVIS):
-        ax.plot(pct, np.rad2deg(side(dof)))
+        ax.plot(pct, curves[dof])
         ax.set_title(label + " (step 1; step 2 mirrored)")
         ax.set_ylabel("angle [deg]")
     for ax in axs.ravel():
@@ -82,7 +99,8 @@ def walking_figures(setup, ev, rows, directory):
     save_figure(fig, d / "determinants.png")
 
     # hip, knee, ankle torques (N m/kg) with the torque limits
-    _, tside = stride(setup, ev, "tau")
+    t, tside = stride(setup, ev, "tau")
+    pct = 100 * t / t[-1]
     fig = Figure(figsize=(10, 3.5))
     axs = fig.subplots(1, 3)
     lims = dict(zip([names[i] for i in setup.body.actuated], setup.terms[0].limits if getattr(setup.terms[0], "limits", None) is not None else []))
