@@ -314,3 +314,54 @@ def test_box_csv_reader(tmp_path):
     p.write_text("12.4,0.3,0.1\n")
     with pytest.raises(InputError, match="4 columns"):
         vl.read_box_csv(p)
+
+
+# -- the optional config section validate.lifting (workflow/schemas/validate.schema.yaml) --
+def _validate_section(section):
+    """Validate a `validate:` section as the workflow does (snakemake.utils.validate,
+    which also fills the schema's defaults)."""
+    from snakemake.utils import validate
+
+    section = dict(section)
+    validate(section, str(REPO / "workflow" / "schemas" / "validate.schema.yaml"))
+    return section
+
+
+LIFTING_SECTION = {"cases": ["millard2017_stoop"], "trials": ["stoop1", "stoop2"], "side": "r", "n_points": 51,
+                   "key_frames_pct": [0, 50, 100], "rest_tol_m": 0.003, "gravity": 9.81}
+
+
+def test_validate_lifting_config_validates():
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    out = _validate_section({**config["validate"], "lifting": LIFTING_SECTION})
+    assert out["lifting"] == LIFTING_SECTION  # no defaults added to the section
+    # every setting the stage reads has a schema entry (and nothing else)
+    schema = yaml.safe_load((REPO / "workflow" / "schemas" / "validate.schema.yaml").read_text())
+    assert set(schema["properties"]["lifting"]["properties"]) == set(vl.DEFAULTS) | {"cases", "trials"}
+    assert vl.settings(LIFTING_SECTION)["side"] == "r"
+
+
+@pytest.mark.parametrize("bad", [{"side": "left"}, {"n_points": 50.5}, {"n_points": 1}, {"rest_tol_m": 0},
+                                 {"cases": []}, {"cases": "millard2017_stoop"}, {"trials": ["stoop 1"]},
+                                 {"key_frames_pct": [0, 120]}, {"gravity": "9.81"}, {"sides": "r"}])
+def test_validate_lifting_config_rejects_wrong_types(bad):
+    from snakemake.exceptions import WorkflowError
+
+    with pytest.raises(WorkflowError):
+        _validate_section({"lifting": {**LIFTING_SECTION, **bad}})
+
+
+def test_validate_walking_config_validates():
+    from snakemake.exceptions import WorkflowError
+    from predyn.validate import walking_stage
+
+    section = {"trial": "subject01_walk1", "speed_group": "Free", "speed_groups": {"speed_1.4": "Fast"},
+               "full_stride_cases": ["stride"], "schwartz_z": 1.0, "band_z": 1.96, "min_cycles_band": 3,
+               "min_plate_fraction": 0.9, "n_points": 101, "key_frames_pct": [0, 20, 40, 60, 80, 100]}
+    assert _validate_section({"walking": section})["walking"] == section
+    schema = yaml.safe_load((REPO / "workflow" / "schemas" / "validate.schema.yaml").read_text())
+    keys = set(schema["properties"]["walking"]["properties"])
+    assert set(walking_stage.DEFAULTS) <= keys
+    for bad in ({"speed_group": "free"}, {"speed_groups": {"step": "Medium"}}, {"min_plate_fraction": 1.5}):
+        with pytest.raises(WorkflowError):
+            _validate_section({"walking": {**section, **bad}})

@@ -6,7 +6,7 @@
 # total vertical ground reaction (body weights) -> results/validate/lifting/<case>/; figures
 # under results/figures/validate/lifting/<case>/. Needs the shared data (HAVE_DATA). Logic:
 # predyn.validate.lifting. Include after mocap.smk and wholebody.smk.
-# Optional config validate.lifting (needs an entry in validate.schema.yaml; defaults in
+# Optional config validate.lifting (schema: validate.schema.yaml, properties.lifting; defaults in
 # predyn.validate.lifting.DEFAULTS): cases ([millard2017_stoop] unless wholebody lists lifting
 # cases), trials ([stoop1, stoop2]), side (mean | r | l), n_points (101), rest_tol_m (0.002).
 import re

@@ -5,7 +5,7 @@
 # walk (validate.walking.trial, default subject01_walk1: rules cycles, grf, inverse_dynamics)
 # -> measured.parquet; figures under results/figures/validate/walking/<case>/. Needs the
 # shared data (HAVE_DATA). Logic: predyn.validate.walking_stage. Include after validate.smk.
-# Optional config validate.walking (needs an entry in validate.schema.yaml; defaults in
+# Optional config validate.walking (schema: validate.schema.yaml, properties.walking; defaults in
 # predyn.validate.walking_stage.DEFAULTS): trial, speed_group (Free), speed_groups {case: group},
 # full_stride_cases ([stride]), schwartz_z (1), band_z, min_cycles_band (3), min_plate_fraction.
 import re

@@ -9,6 +9,7 @@ type: object
 additionalProperties: false
 $defs:
   name: {type: string, pattern: "^[A-Za-z0-9_\\-]+$"}
+  speed_group: {enum: [VerySlow, Slow, Free, Fast, VeryFast], description: "a Schwartz 2008 speed group"}
   source:
     description: "one side of a comparison"
     type: object
@@ -85,6 +86,59 @@ properties:
           description: "pass marks reported next to the metrics (informative)"
           type: object
           additionalProperties: {type: number}
+  lifting:
+    description: >
+      validation of the predicted box lifts (rule validate_lifting, predyn.validate.lifting;
+      defaults in predyn.validate.lifting.DEFAULTS)
+    type: object
+    additionalProperties: false
+    properties:
+      cases:
+        description: "lifting cases to validate (default [millard2017_stoop])"
+        type: array
+        items: {$ref: "#/$defs/name"}
+        minItems: 1
+        uniqueItems: true
+      trials:
+        description: "mocap trials with force plates to compare with (default [stoop1, stoop2])"
+        type: array
+        items: {$ref: "#/$defs/name"}
+        minItems: 1
+        uniqueItems: true
+      side: {enum: [mean, r, l], description: "sided determinants: mean of right and left, or one side (default mean)"}
+      n_points: {type: integer, minimum: 2, description: "grid points over 0..100 % lift height (default 101)"}
+      key_frames_pct:
+        type: array
+        items: {type: number, minimum: 0, maximum: 100}
+        minItems: 2
+      rest_tol_m: {type: number, exclusiveMinimum: 0, description: "0 % and 100 % lift height this far inside the box's rise (default 0.002 m)"}
+      gravity: {type: number, exclusiveMinimum: 0, description: "m/s^2, for body weights (default the model's 9.8062)"}
+  walking:
+    description: >
+      validation of the predicted walking cases (rule validate_walking,
+      predyn.validate.walking_stage; defaults in predyn.validate.walking_stage.DEFAULTS)
+    type: object
+    additionalProperties: false
+    properties:
+      trial: {$ref: "#/$defs/name", description: "the processed measured walk (default subject01_walk1)"}
+      speed_group: {$ref: "#/$defs/speed_group", description: "Schwartz 2008 group (default Free)"}
+      speed_groups:
+        description: "per case: {case: group}"
+        type: object
+        additionalProperties: {$ref: "#/$defs/speed_group"}
+      full_stride_cases:
+        description: "cases whose tables already cover a stride (default [stride])"
+        type: array
+        items: {type: string}
+      schwartz_z: {type: number, exclusiveMinimum: 0}
+      band_z: {type: number, exclusiveMinimum: 0}
+      min_cycles_band: {type: integer, minimum: 1}
+      min_plate_fraction: {type: number, minimum: 0, maximum: 1}
+      n_points: {type: integer, minimum: 2}
+      key_frames_pct:
+        type: array
+        items: {type: number, minimum: 0, maximum: 100}
+        minItems: 2
   ratings:
     description: "rating studies (book 9.5.4.1)"
     type: array
