@@ -1,5 +1,6 @@
 """JSON schemas (YAML) for predyn's data files, and a validator that names file and field."""
 
+import math
 from functools import lru_cache
 from importlib import resources
 
@@ -79,12 +80,66 @@ def _short(v, n=120):
     return v if len(text) <= n else type(v).__name__ + " " + text[: n - 3] + "..."
 
 
+def _duplicate_key(node, path=(), seen_nodes=None):
+    """(dotted field, line) of the first key given twice in one mapping of a composed YAML
+    node tree, or None (plain PyYAML keeps the last value without a word)."""
+    seen_nodes = set() if seen_nodes is None else seen_nodes
+    if id(node) in seen_nodes:  # an alias of an anchored node: checked once
+        return None
+    seen_nodes.add(id(node))
+    if isinstance(node, yaml.MappingNode):
+        keys = set()
+        for key_node, value_node in node.value:
+            key = key_node.value if isinstance(key_node, yaml.ScalarNode) else None
+            if key is not None and key != "<<":
+                if key in keys:
+                    return ".".join(path + (key,)), key_node.start_mark.line + 1
+                keys.add(key)
+            hit = _duplicate_key(value_node, path + ((key if key is not None else "?"),), seen_nodes)
+            if hit:
+                return hit
+    elif isinstance(node, yaml.SequenceNode):
+        for k, item in enumerate(node.value):
+            hit = _duplicate_key(item, path + (str(k),), seen_nodes)
+            if hit:
+                return hit
+    return None
+
+
+def _non_finite(node, path=()):
+    """(dotted field, value) of the first NaN or infinite number in parsed YAML, or None."""
+    if isinstance(node, float) and not math.isfinite(node):
+        return ".".join(map(str, path)) or "<top level>", node
+    items = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else ()
+    for k, v in items:
+        hit = _non_finite(v, path + (k,))
+        if hit:
+            return hit
+    return None
+
+
+def load_yaml_text(text, file="<string>"):
+    """Parse YAML text strictly: a duplicate key or a non-finite number (.nan, .inf) is an
+    InputError naming file and field."""
+    try:
+        dup = _duplicate_key(yaml.compose(text, Loader=yaml.SafeLoader))
+        if dup:
+            raise InputError(file, dup[0], f"a key given once per mapping (given again on line {dup[1]})")
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise InputError(file, "<syntax>", f"valid YAML ({exc})") from exc
+    hit = _non_finite(data)
+    if hit:
+        raise InputError(file, hit[0], "a finite number (no .nan or .inf)", hit[1])
+    return data
+
+
 def read_yaml(path):
-    """Read a YAML file; a syntax error becomes an InputError naming the file."""
+    """Read a YAML file strictly (load_yaml_text): a syntax error, a key given twice in a
+    mapping or a non-finite number becomes an InputError naming the file."""
     try:
         with open(path) as fh:
-            return yaml.safe_load(fh)
-    except yaml.YAMLError as exc:
-        raise InputError(path, "<syntax>", f"valid YAML ({exc})") from exc
+            text = fh.read()
     except OSError as exc:
         raise InputError(path, "<file>", f"a readable file ({exc.strerror})") from exc
+    return load_yaml_text(text, path)

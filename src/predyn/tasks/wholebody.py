@@ -54,7 +54,7 @@ def _merge(base, over):
 
 
 WALKING_CASE_KEYS = ("gait", "transcription", "loads", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal", "dynamics",
-                     "frozen_as_bounds", "body")
+                     "frozen_as_bounds", "body", "passive_moments")
 
 
 def case_model(task, case, root):
@@ -68,6 +68,16 @@ def case_model(task, case, root):
         return model_from_dict(whole_body_model(float(b["stature_m"]), float(b["mass_kg"]), b.get("sex", "male")),
                                file=f"{task.path} (body {b})")
     return load_model(Path(root) / task.data["model"])
+
+
+def case_passive(case, model, path, root):
+    """The case's passive joint moments (predyn.dynamics.passive), or None."""
+    spec = case.get("passive_moments")
+    if not spec:
+        return None
+    from predyn.dynamics.passive import load_passive_moments
+
+    return load_passive_moments(spec, model, path, root=root)
 
 
 def body_strength_scale(task, case):
@@ -99,7 +109,9 @@ def load_task_cases(path, schema, case_keys):
         case["name"] = c["name"]
         _check_terms(case["terms"], path, f"cases.{k}")
         cases[c["name"]] = case
-    return WholeBodyTask(path, data, cases)
+    task = WholeBodyTask(path, data, cases)
+    check_task_names(task)
+    return task
 
 
 def _check_terms(terms, path, where):
@@ -107,6 +119,173 @@ def _check_terms(terms, path, where):
     schema = term_schema()
     for k, spec in enumerate(terms):
         validate(spec, schema, path, prefix=f"{where}.terms.{k}")
+
+
+# -- names checked at parse time: a name or pattern that matches nothing is an error ----
+PHASES = ("double_support", "rear_foot", "fore_foot")  # walking's step (book Table 7.2)
+NAMED_TIMES = {"wholebody": ("start", "end", "mid_swing"), "lifting": ("start", "end")}
+
+
+def _model_for_checks(task):
+    """The task's model file, read and validated at parse time (cached per file version):
+    a missing or bad model stops the run before any job."""
+    from predyn.tasks.spec import _model_once, _model_path
+
+    mpath = _model_path(task.data, task.path, None)
+    return mpath, _model_once(str(mpath), str(mpath.resolve()), mpath.stat().st_mtime_ns)
+
+
+def _close(name, names):
+    import difflib
+
+    hits = difflib.get_close_matches(str(name).replace("*", ""), list(names), n=3, cutoff=0.5)
+    return f" (close: {', '.join(hits)})" if hits else ""
+
+
+def check_patterns(patterns, names, file, field, what, of=""):
+    """Every shell pattern of `patterns` matches at least one of `names` (`what` they are,
+    `of` whose: ' of model X')."""
+    for pat in patterns:
+        if not glob_match(names, [pat]):
+            raise InputError(file, f"{field}.{pat}" if isinstance(patterns, dict) else field,
+                             f"a {what} name or pattern matching at least one {what}{of}{_close(pat, names)}", pat)
+
+
+def _check_ipopt(opts, file, field):
+    """IPOPT options of a task field, checked by constructing a one-variable solver (CasADi
+    rejects an unknown name or a value of the wrong type there)."""
+    if not opts:
+        return
+    x = ca.SX.sym("x")
+    base = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False}
+
+    def fails(o):
+        try:
+            ca.nlpsol("ipopt_option_check", "ipopt", {"x": x, "f": x * x}, {**base, **{f"ipopt.{k}": v for k, v in o.items()}})
+        except RuntimeError as err:
+            return str(err).strip().splitlines()[-1]
+        return None
+
+    if fails(opts) is None:
+        return
+    for k, v in opts.items():
+        msg = fails({k: v})
+        if msg is not None:
+            unknown = "No such IPOPT option" in msg
+            raise InputError(file, f"{field}.{k}", "an IPOPT option name (see the IPOPT options reference)" if unknown
+                             else f"a value of IPOPT option {k}'s type ({msg.split(':')[-1].strip() or msg})", v if not unknown else k)
+
+
+def check_task_names(task):
+    """The names a whole-body or lifting task file gives (DOF patterns, points, contact
+    groups, phases, times, IPOPT options) against its model and its phases: each must
+    match something, else an InputError naming file, field and the name. Read once per
+    load, before any build."""
+    data, path = task.data, task.path
+    kind = data.get("kind", "wholebody")
+    mfile, model = _model_for_checks(task)
+    dofs = list(model.dof_names)
+    points = {p.name: p for p in model.points}
+    contact_points = [n for n, p in points.items() if p.kind == "contact"]
+    of = f" of model {model.name} ({mfile})"
+
+    def point(name, field, contact=False):
+        pool = contact_points if contact else points
+        if name not in pool:
+            what = "a contact point" if contact else "a point"
+            raise InputError(path, field, f"{what} of model {model.name} ({mfile}){_close(name, pool)}", name)
+
+    if "torque_limits_Nm" in data and isinstance(data["torque_limits_Nm"], dict):
+        check_patterns({k: v for k, v in data["torque_limits_Nm"].items() if k != "default"}, dofs, path, "torque_limits_Nm", "DOF", of)
+    for j, pat in enumerate(data.get("symmetry", {}).get("negate", [])):
+        check_patterns([pat], dofs, path, f"symmetry.negate.{j}", "DOF", of)
+    if kind == "wholebody":
+        for j, pat in enumerate(data.get("freeze", [])):
+            check_patterns([pat], dofs, path, f"freeze.{j}", "DOF", of)
+        groups = data["contact_groups"]
+        for g, pts in groups.items():
+            for j, p in enumerate(pts):
+                point(p, f"contact_groups.{g}.{j}", contact=True)
+    raw = data["cases"]
+    for k, (name, case) in enumerate(task.cases.items()):
+        own = raw[k]
+
+        def where(key, own=own, k=k):
+            return f"cases.{k}.{key}" if key in own else key
+
+        for j, pat in enumerate(case.get("freeze", []) if kind != "wholebody" else []):
+            check_patterns([pat], dofs, path, f"{where('freeze')}.{j}", "DOF", of)
+        for kind_ in ("ramp", "bump"):
+            for pat in case.get("initial", {}).get(kind_, {}):
+                check_patterns([pat], dofs, path, f"{where('initial')}.{kind_}.{pat}", "DOF", of)
+        for j, det in enumerate(case.get("initial", {}).get("normative", {}).get("dofs", [])):
+            if f"{det}_l" not in dofs and f"{det}_r" not in dofs:
+                raise InputError(path, f"{where('initial')}.normative.dofs.{j}", f"a DOF name without its _l/_r side{_close(det, dofs)}", det)
+        for j, ld in enumerate(case.get("loads", [])):
+            if "point" in ld:
+                point(ld["point"], f"{where('loads')}.{j}.point")
+            elif ld.get("frame") not in dofs:
+                raise InputError(path, f"{where('loads')}.{j}.frame", f"a joint frame of model {model.name}{_close(ld.get('frame'), dofs)}", ld.get("frame"))
+        for j, p in enumerate(case.get("feet", {}).get("points", [])):
+            point(p, f"{where('feet')}.points.{j}", contact=True)
+            if not p.endswith(("_l", "_r")):
+                raise InputError(path, f"{where('feet')}.points.{j}", "a contact point of one foot (name ending in _l or _r)", p)
+        if kind == "wholebody":
+            gait = case["gait"]
+            steps = int(gait.get("steps", 1))
+            phases = list(PHASES) + ([f"{n}_2" for n in PHASES] if steps == 2 else [])
+            for ph, lst in gait["contacts"].items():
+                field = f"{where('gait')}.contacts.{ph}"
+                if ph not in PHASES:
+                    raise InputError(path, f"{where('gait')}.contacts", f"contacts of the phases {', '.join(PHASES)}{_close(ph, PHASES)}", ph)
+                if not lst:
+                    raise InputError(path, field, "at least one contact group (a phase has a foot on the ground)", lst)
+                for j, g in enumerate(lst):
+                    if g not in groups:
+                        raise InputError(path, f"{field}.{j}", f"a contact group of contact_groups ({', '.join(groups)})", g)
+                    if not g.endswith(("_l", "_r")):
+                        raise InputError(path, f"{field}.{j}", "a contact group of one foot (name ending in _l or _r)", g)
+        else:
+            phases = ["stance"]
+        named = NAMED_TIMES.get(kind, ("start", "end"))
+        for j, spec in enumerate(case["terms"]):
+            tf = f"{where('terms')}.{j}"
+            for i, ph in enumerate(spec.get("phases", [])):
+                if ph not in phases:
+                    raise InputError(path, f"{tf}.phases.{i}", f"a phase of the task ({', '.join(phases)}){_close(ph, phases)}", ph)
+            at = spec.get("at")
+            for i, a in enumerate(at if isinstance(at, list) else [] if at is None else [at]):
+                af = f"{tf}.at" + (f".{i}" if isinstance(at, list) else "")
+                if isinstance(a, str) and a not in named:
+                    raise InputError(path, af, f"a time in [0, 1] of T or one of {', '.join(named)}{_close(a, named)}", a)
+                if not isinstance(a, str) and not 0.0 <= float(a) <= 1.0:
+                    raise InputError(path, af, f"a time in [0, 1] of T or one of {', '.join(named)}", a)
+            t = spec["type"]
+            if t == "foot_clearance":
+                for i, p in enumerate(spec.get("points", [])):
+                    point(p, f"{tf}.points.{i}")
+            elif t == "self_avoidance":
+                for i, pr in enumerate(spec.get("pairs", [])):
+                    for key in ("a", "b"):
+                        point(pr[key], f"{tf}.pairs.{i}.{key}")
+            elif t == "arm_leg_coupling":
+                for i, pr in enumerate(spec.get("pairs", [])):
+                    for m, p in enumerate(pr):
+                        point(p, f"{tf}.pairs.{i}.{m}")
+            elif t == "point_position" and isinstance(spec.get("targets"), dict):
+                for p in spec["targets"]:
+                    point(p, f"{tf}.targets.{p}")
+            elif t == "box_clearance":
+                for i, sph in enumerate(spec.get("spheres", [])):
+                    for m, p in enumerate(sph.get("points", [])):
+                        point(p, f"{tf}.spheres.{i}.points.{m}")
+            elif t == "dof_value" and spec.get("dof") not in dofs:
+                raise InputError(path, f"{tf}.dof", f"a DOF of model {model.name}{_close(spec.get('dof'), dofs)}", spec.get("dof"))
+        for key in ("ipopt", "ipopt_feasible", "ipopt_optimal"):
+            if key in own:
+                _check_ipopt(own[key], path, f"cases.{k}.{key}")
+    for key in ("ipopt", "ipopt_feasible", "ipopt_optimal"):
+        _check_ipopt(data.get(key, {}), path, key)
 
 
 def is_wholebody_task(path):
@@ -314,7 +493,8 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     # the spatial RNEA: same torques as the recursive Lagrangian (tests/test_dynamics_spatial.py),
     # a Hessian of lambda^T tau half the size (benchmarks/bench_dynamics_formulations.py)
     dyn = make_dynamics(model, loads, formulation=case.get("dynamics", "spatial"))
-    body = Body(model, dyn, active, model.neutral, params, load_names)
+    passive = case_passive(case, model, path, root)
+    body = Body(model, dyn, active, model.neutral, params, load_names, passive=passive)
     npos = _neutral_points(model, dyn)
     # a generic posture near neutral (fixed seed) for the rank tests of contact rows. (At
     # the step's optimum two touch-down rows at u = alpha are dependent, the foot being

@@ -1,0 +1,237 @@
+"""Bad input (issue 20 sec. 3): a name that matches nothing, a value out of range, a file
+cut short: each is an InputError when the file is read (never a silent default, a solve or
+a traceback), one line naming the file, the field, what was expected and what was found.
+
+Every test builds its bad file in tmp_path from a shipped one and stops at parse time.
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import pytest
+import yaml
+
+from predyn.errors import InputError
+
+REPO = Path(__file__).resolve().parents[1]
+WALKING = REPO / "config" / "tasks" / "walking.yaml"
+LIFTING = REPO / "config" / "tasks" / "lifting.yaml"
+MODEL = REPO / "config" / "models" / "wholebody.yaml"
+
+
+def _task(src):
+    data = yaml.safe_load(src.read_text())
+    data["model"] = str(MODEL)  # the tmp copy finds the shipped model
+    return data
+
+
+def _write(tmp_path, data, name="task.yaml"):
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def _term(data, kind, **match):
+    for k, t in enumerate(data["terms"]):
+        if t["type"] == kind and all(t.get(a) == b for a, b in match.items()):
+            return k, t
+    raise LookupError(kind)
+
+
+def _error(fn, *args, **kw):
+    with pytest.raises(InputError) as exc:
+        fn(*args, **kw)
+    msg = str(exc.value)
+    assert "\n" not in msg, msg
+    return exc.value, msg
+
+
+def _walking_error(tmp_path, data):
+    from predyn.tasks.wholebody import load_wholebody_task
+
+    path = _write(tmp_path, data)
+    err, msg = _error(load_wholebody_task, path)
+    assert msg.startswith(f"{path}: field '"), msg
+    return err, msg
+
+
+# -- names that match nothing -----------------------------------------------------------
+def test_torque_limit_pattern_matching_no_dof(tmp_path):
+    data = _task(WALKING)
+    tl = data["torque_limits_Nm"]
+    data["torque_limits_Nm"] = {("knee_flex_*" if k == "knee_flexion_*" else k): v for k, v in tl.items()}
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == "torque_limits_Nm.knee_flex_*"
+    assert "matching at least one DOF" in msg and "'knee_flex_*'" in msg
+
+
+def test_freeze_pattern_matching_no_dof(tmp_path):
+    data = _task(WALKING)
+    data["freeze"][0] = "wrsit_*"
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == "freeze.0"
+    assert "matching at least one DOF" in msg and "'wrsit_*'" in msg
+
+
+def test_symmetry_negate_pattern_matching_no_dof(tmp_path):
+    data = _task(WALKING)
+    k = data["symmetry"]["negate"].index("pelvis_list")
+    data["symmetry"]["negate"][k] = "pelvis_lst"
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == f"symmetry.negate.{k}"
+    assert "matching at least one DOF" in msg and "pelvis_list" in msg  # the close name
+
+
+def test_initial_ramp_pattern_matching_no_dof(tmp_path):
+    data = _task(WALKING)
+    data["initial"]["ramp"]["hip_flex_l"] = data["initial"]["ramp"].pop("hip_flexion_l")
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == "initial.ramp.hip_flex_l" and "matching at least one DOF" in msg
+
+
+def test_term_phase_that_does_not_exist(tmp_path):
+    data = _task(WALKING)
+    k, t = _term(data, "zmp_support")
+    t["phases"] = ["double_suport"]
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == f"terms.{k}.phases.0"
+    assert "a phase of the task (double_support, rear_foot, fore_foot)" in msg and "'double_suport'" in msg
+
+
+def test_contact_group_without_side_suffix(tmp_path):
+    data = _task(WALKING)
+    data["contact_groups"]["toe"] = data["contact_groups"].pop("toe_r")
+    ds = data["gait"]["contacts"]["double_support"]
+    ds[ds.index("toe_r")] = "toe"
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == f"gait.contacts.double_support.{ds.index('toe')}"
+    assert "ending in _l or _r" in msg and "'toe'" in msg
+
+
+def test_contact_group_not_defined(tmp_path):
+    data = _task(WALKING)
+    data["gait"]["contacts"]["rear_foot"] = ["heal_l", "ball_l"]
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == "gait.contacts.rear_foot.0"
+    assert "a contact group of contact_groups" in msg and "'heal_l'" in msg
+
+
+def test_empty_contact_list(tmp_path):
+    data = _task(WALKING)
+    data["gait"]["contacts"]["fore_foot"] = []
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == "gait.contacts.fore_foot"
+    assert "at least one contact group" in msg
+
+
+def test_contact_point_not_on_the_model(tmp_path):
+    data = _task(WALKING)
+    data["contact_groups"]["heel_l"] = ["heel_med_l", "heel_lateral_l"]
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == "contact_groups.heel_l.1"
+    assert "a contact point of model" in msg and "'heel_lateral_l'" in msg and "heel_lat_l" in msg
+
+
+def test_term_point_not_on_the_model(tmp_path):
+    data = _task(WALKING)
+    k, t = _term(data, "self_avoidance")
+    t["pairs"][0]["a"] = "wrist_right"
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == f"terms.{k}.pairs.0.a"
+    assert "a point of model" in msg and "'wrist_right'" in msg
+
+
+@pytest.mark.parametrize("at", [1.5, -0.1, "midswing"])
+def test_endpoint_time_out_of_range_or_unknown(tmp_path, at):
+    data = _task(WALKING)
+    k, t = _term(data, "dof_value")
+    t["at"] = at
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == f"terms.{k}.at"
+    assert "a time in [0, 1] of T or one of start, end, mid_swing" in msg and repr(at) in msg
+
+
+def test_unknown_ipopt_option(tmp_path):
+    data = _task(WALKING)
+    data["ipopt"]["max_itr"] = 10
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == "ipopt.max_itr"
+    assert "an IPOPT option name" in msg and "'max_itr'" in msg
+
+
+def test_unknown_ipopt_option_of_a_case(tmp_path):
+    data = _task(WALKING)
+    data["cases"][1]["ipopt_optimal"] = {"mu_init": "small"}
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == "cases.1.ipopt_optimal.mu_init"
+    assert "IPOPT option mu_init" in msg and "'small'" in msg
+
+
+def test_missing_model_file(tmp_path):
+    data = _task(WALKING)
+    data["model"] = "config/models/no_such_model.yaml"
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == "model"
+    assert "a skeleton file" in msg and "exists" in msg and "no_such_model.yaml" in msg
+
+
+def test_lifting_foot_point_not_on_the_model(tmp_path):
+    from predyn.tasks.lifting import load_lifting_task
+
+    data = _task(LIFTING)
+    data["feet"]["points"][0] = "heel_medial_r"
+    path = _write(tmp_path, data)
+    err, msg = _error(load_lifting_task, path)
+    assert err.field == "feet.points.0"
+    assert msg.startswith(f"{path}: field 'feet.points.0'") and "a contact point of model" in msg
+
+
+def test_lifting_term_phase_that_does_not_exist(tmp_path):
+    from predyn.tasks.lifting import load_lifting_task
+
+    data = _task(LIFTING)
+    k, t = _term(data, "zmp_support", mode="path")
+    t["phases"] = ["double_support"]
+    path = _write(tmp_path, data)
+    err, msg = _error(load_lifting_task, path)
+    assert err.field == f"terms.{k}.phases.0" and "a phase of the task (stance)" in msg
+
+
+# -- YAML: duplicate keys, non-finite numbers -------------------------------------------
+def test_yaml_duplicate_key(tmp_path):
+    from predyn.tasks.wholebody import load_wholebody_task
+
+    text = WALKING.read_text().replace("  speed_m_s: 1.2\n", "  speed_m_s: 1.2\n  speed_m_s: 1.4\n", 1)
+    text = text.replace("model: config/models/wholebody.yaml", f"model: {MODEL}")
+    path = tmp_path / "walking.yaml"
+    path.write_text(text)
+    line = text.splitlines().index("  speed_m_s: 1.4") + 1
+    err, msg = _error(load_wholebody_task, path)
+    assert err.field == "gait.speed_m_s"
+    assert msg == f"{path}: field 'gait.speed_m_s': expected a key given once per mapping (given again on line {line})"
+
+
+@pytest.mark.parametrize("value", [".nan", ".inf", "-.inf"])
+def test_yaml_non_finite_number(tmp_path, value):
+    from predyn.tasks.wholebody import load_wholebody_task
+
+    text = WALKING.read_text().replace("  speed_m_s: 1.2\n", f"  speed_m_s: {value}\n", 1)
+    path = tmp_path / "walking.yaml"
+    path.write_text(text)
+    err, msg = _error(load_wholebody_task, path)
+    assert err.field == "gait.speed_m_s"
+    assert "expected a finite number (no .nan or .inf)" in msg and ("nan" in msg or "inf" in msg)
+
+
+def test_yaml_strict_in_every_reader(tmp_path):
+    """The model file, read by its own loader, rejects a duplicate key too."""
+    from predyn.model import load_model
+
+    text = MODEL.read_text()
+    first = next(ln for ln in text.splitlines() if ln.startswith("name:"))
+    path = tmp_path / "model.yaml"
+    path.write_text(text.replace(first, f"{first}\n{first}", 1))
+    err, msg = _error(load_model, path)
+    assert err.field == "name" and "a key given once per mapping" in msg
