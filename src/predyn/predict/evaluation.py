@@ -127,10 +127,13 @@ class Body:
     moment values are NLP parameters `load:<name>`, or computed from the node by a load
     model: `load_models` {name: callable(NodeData) -> (force (3,), free moment (3,)),
     global N and N m}, e.g. a carried box's reaction on a hand), which DOFs are active,
-    and the values the frozen ones are held at (SI)."""
+    and the values the frozen ones are held at (SI); `passive`: the passive joint moments
+    (predyn.dynamics.passive) that carry part of the joint torques, or None."""
 
-    def __init__(self, model, dynamics, active, frozen_values, params, load_names=(), load_models=None):
+    def __init__(self, model, dynamics, active, frozen_values, params, load_names=(), load_models=None, passive=None):
         self.model, self.dyn = model, dynamics
+        # predyn.dynamics.passive.PassiveJointMoments or None: the tissue's share of tau
+        self.passive = passive
         self.active = list(active)
         self.frozen_values = np.asarray(frozen_values, float)
         self.params = params
@@ -272,3 +275,18 @@ class NodeData:
             # the reaction on the support's body, as generalized forces (-J^T w)
             tau = tau + self.body.dyn.wrench_tau(s.frame, ca.vertcat(cop[0], 0.0, cop[1]), force, ca.vertcat(0.0, my, 0.0), q=self.q)
         return tau
+
+    @cached_property
+    def tau_passive(self):
+        """Passive joint moments (n,) N m at (q, qd): zero without a passive model."""
+        if self.body.passive is None:
+            return ca.SX.zeros(self.body.model.ndof)
+        return self.body.passive.torque(self.q, self.qd)
+
+    @cached_property
+    def tau_active(self):
+        """The joint torques muscles must supply (n,): the net torques `tau` less the
+        passive moments (tau = tau_active + tau_passive)."""
+        if self.body.passive is None:
+            return self.tau
+        return self.tau - self.tau_passive

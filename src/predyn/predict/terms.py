@@ -115,7 +115,8 @@ def _common(spec):
 
 @dataclass
 class JointTorques(Term):
-    """Real joint torques of the actuated DOFs (N m; the virtual DOFs carry none).
+    """Active joint torques of the actuated DOFs (N m; the virtual DOFs carry none): the
+    net torques less the passive joint moments when the task has them.
     cost: dynamic effort (book eq. 7.26 when normalised by |tau|max); path: torque limits
     (NLP parameter `torque_limit`, N m, per actuated DOF)."""
 
@@ -137,7 +138,8 @@ class JointTorques(Term):
 
     def value(self, nodes):
         d = nodes[0]
-        return d.tau[d.body.actuated]
+        # the muscles' share: with passive joint moments in the model, tau less them
+        return d.tau_active[d.body.actuated]
 
     def labels(self, n):
         return list(self.dof_names) if len(self.dof_names) == n else super().labels(n)

@@ -10,6 +10,16 @@ type: object
 required: [task, kind, model, contact_groups, gait, transcription, terms, cases]
 additionalProperties: false
 $defs:
+  passive_moments:
+    description: "passive joint moments in the dynamics (predyn.dynamics.passive): the effort and torque limits then see the active torques; null: none"
+    oneOf:
+      - {type: "null"}
+      - type: object
+        required: [table]
+        additionalProperties: false
+        properties:
+          table: {type: string, description: "a passive-moment table (schema passive_moments), relative to the project root"}
+          damping_Nms_per_rad: {type: number, minimum: 0}
   gait:
     type: object
     additionalProperties: false
@@ -106,6 +116,7 @@ properties:
     properties:
       stature_m: {type: number, exclusiveMinimum: 0}
       mass_kg: {type: number, exclusiveMinimum: 0}
+  passive_moments: {$ref: "#/$defs/passive_moments"}
   transcription: {$ref: "#/$defs/transcription"}
   loads: {type: array, items: {$ref: "#/$defs/load"}}
   terms: {type: array, items: {$ref: "#/$defs/term"}, minItems: 1}
@@ -138,4 +149,5 @@ properties:
         ipopt_optimal: {type: object}
         dynamics: {enum: [spatial, lagrangian]}
         frozen_as_bounds: {type: boolean}
+        passive_moments: {$ref: "#/$defs/passive_moments"}
         body: {$ref: "#/$defs/body"}

@@ -132,13 +132,13 @@ def _output_function(setup, phase):
         margin = ca.mmin(ca.vertcat(*ground.support_margins(zx, zz, verts)))
     else:
         margin = ca.SX(np.nan)
-    outs = [d.q, d.qd, d.qdd, d.tau, d.tau_raw, *rows, ca.vertcat(zx, zz), margin, d.com]
+    outs = [d.q, d.qd, d.qdd, d.tau, d.tau_raw, *rows, ca.vertcat(zx, zz), margin, d.com, d.tau_passive]
     return ca.Function(f"out_{phase.name}", [y, p], outs)
 
 
 def evaluate_grid(setup, x, p, n_points):
     """Dict of arrays on a uniform grid of n_points over [0, T]: t (N,), q, qd, qdd, tau,
-    tau_raw (n, N), grf {side: (force (3, N), cop (2, N))}, zmp (2, N), margin (N,), com,
+    tau_raw, tau_passive, tau_active (n, N), grf {side: (force (3, N), cop (2, N))}, zmp (2, N), margin (N,), com,
     the node states y (3 n_a, N) and the parameters p."""
     lay = setup.layout
     u = np.linspace(0.0, 1.0, n_points)
@@ -151,7 +151,7 @@ def evaluate_grid(setup, x, p, n_points):
     stack = lambda k: np.hstack([c[k] for c in cols])  # noqa: E731
     return {"t": u * lay.duration, "q": stack(0), "qd": stack(1), "qdd": stack(2), "tau": stack(3), "tau_raw": stack(4),
             "grf": {"r": (stack(5), stack(6)), "l": (stack(7), stack(8))}, "zmp": stack(9), "margin": stack(10).ravel(),
-            "com": stack(11), "phase": [_phase_of(setup, uk).name for uk in u], "y": np.column_stack(ys), "p": np.asarray(p, float)}
+            "com": stack(11), "tau_passive": stack(12), "tau_active": stack(3) - stack(12), "phase": [_phase_of(setup, uk).name for uk in u], "y": np.column_stack(ys), "p": np.asarray(p, float)}
 
 
 def profiles_table(setup, ev):

@@ -1,0 +1,161 @@
+"""Realism diagnosis of the predicted walking step by ablation (issue 17 sec. 1).
+
+    .venv/bin/python benchmarks/ablate_walking.py [--variants default,passive,...] [--case step]
+
+Each variant is the task file (config/tasks/walking.yaml) with one change (a function of
+the task's YAML dict, written to a temporary task file); the step is solved (both stages)
+and compared with Schwartz et al. (2008) Free as the validation stage does
+(predyn.validate.walking: the step and its mirror as a stride of the left side). Prints a
+table and writes results/benchmarks/walking_ablation.parquet: one row per variant with J,
+iterations, wall time, the ZMP check, and per determinant its peak (and range for the
+pelvis), the share of the cycle inside the +-1 SD band and R^2 at key frames.
+
+The Schwartz table is a test set for this diagnosis: no constant is tuned to it here; a
+variant changes physics or a cost normaliser to a cited value, and its effect is read off.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "src"))
+
+from predyn.io import write_table  # noqa: E402
+from predyn.tasks.wholebody import build_wholebody_case, load_wholebody_task  # noqa: E402
+from predyn.tasks.wholebody_run import evaluate_grid, grf_table, profiles_table, solve_stages, zmp_checks  # noqa: E402
+from predyn.validate.walking import compare_to_schwartz, stride_curves  # noqa: E402
+
+ASIS_PSIS_TILT_DEG = 9.9  # the wholebody model's home ASIS-PSIS tilt (validate config)
+
+
+def _terms(d, add=(), drop=()):
+    d["terms"] = [t for t in d["terms"] if t["type"] not in drop] + list(add)
+    return d
+
+
+def _limits(over):
+    """Torque limits (N m) for some patterns, placed first (patterns match in file order)."""
+    def f(d):
+        d["torque_limits_Nm"] = {**over, **{k: v for k, v in d["torque_limits_Nm"].items() if k not in over}}
+        return d
+
+    return f
+
+
+def _cp(n):
+    def f(d):
+        d["transcription"] = {**d["transcription"], "control_points": n}
+        return d
+
+    return f
+
+
+VARIANTS = {
+    "default": lambda d: d,
+    "cp12": _cp(12),
+    "no_passive": lambda d: (d.pop("passive_moments", None), d)[1],
+    "free_moment": lambda d: _terms(d, add=[{"type": "free_moment", "mode": "path", "max_ratio_m": 0.01}]),
+    # a diagnosis, not a model: the pelvis held to the normal range; the effort by DOF then
+    # shows what the large rotation saves
+    "pelvis_held": lambda d: _terms(d, add=[{"type": "dof_value", "mode": "path", "dof": "pelvis_rotation", "value": 0.0,
+                                             "tolerance": 6.0, "unit": "deg"}]),
+    "hip_rotation_60": _limits({"hip_rotation_*": 60.0}),
+    "trunk_rotation_60": _limits({"spine*_rotation": 60.0}),
+    "leg_gap": lambda d: _terms(d, add=[{"type": "self_avoidance", "mode": "path", "pairs": [
+        {"a": "heel_r", "b": "heel_l", "radius_a_m": 0.045, "radius_b_m": 0.045},
+        {"a": "toe_r", "b": "toe_l", "radius_a_m": 0.05, "radius_b_m": 0.05}]}]),
+}
+
+
+def run_variant(name, fn, case, data_dir):
+    base = yaml.safe_load((REPO / "config" / "tasks" / "walking.yaml").read_text())
+    d = fn(copy.deepcopy(base))
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "walking.yaml"
+        path.write_text(yaml.safe_dump(d, sort_keys=False))
+        task = load_wholebody_task(path)
+        t0 = time.perf_counter()
+        setup = build_wholebody_case(task, case, root=REPO, data_dir=data_dir)
+        stages = dict(solve_stages(setup))
+        wall = time.perf_counter() - t0
+    opt = stages["optimal"]
+    ev = evaluate_grid(setup, opt["x"], opt["p"], 101)
+    zmp = zmp_checks(ev)
+    curves = stride_curves(profiles_table(setup, ev), grf_table(ev), None, setup.body.mass, asis_psis_tilt_deg=ASIS_PSIS_TILT_DEG)
+    cmp = compare_to_schwartz(curves, Path(data_dir) / "normative" / "schwartz2008")
+    # effort share per DOF: integral of (tau / limit)^2 over the step, on the output grid
+    lim = np.asarray(ev["p"])[setup.body.params.slice("torque_limit")] if "torque_limit" in setup.body.params else None
+    if lim is not None:
+        act = setup.body.actuated
+        tau = ev.get("tau_active", ev["tau"])[act]
+        e = np.trapezoid((tau / lim[:, None]) ** 2, ev["t"], axis=1)
+        names = [setup.model.dof_names[i] for i in act]
+        top = np.argsort(e)[::-1][:8]
+        effort = {f"effort:{names[i]}": float(e[i]) for i in range(len(names))}
+        print(f"[ablate] {name}: effort by DOF (share): " + ", ".join(f"{names[i]} {e[i] / e.sum():.2f}" for i in top), flush=True)
+    print(f"[ablate] {name}: pelvis_rotation range (deg) {np.rad2deg(ev['q'][setup.model.dof_names.index('pelvis_rotation')].min()):.1f}.."
+          f"{np.rad2deg(ev['q'][setup.model.dof_names.index('pelvis_rotation')].max()):.1f}", flush=True)
+    else:
+        effort = {}
+    row = {"variant": name, "case": case, "status": opt["status"], "objective": opt["objective"],
+           "feasible_iterations": stages["feasible"]["iterations"], "optimal_iterations": opt["iterations"], "wall_s": wall,
+           "zmp_inside_share": zmp["zmp_inside_share"], "min_zmp_margin_m": zmp["min_zmp_margin_m"], **effort}
+    for r in cmp.itertuples(index=False):
+        row[f"{r.quantity}:peak"] = r.peak_predicted
+        row[f"{r.quantity}:min"] = r.min_predicted
+        row[f"{r.quantity}:share"] = r.share_inside_band
+        row[f"{r.quantity}:r2"] = r.r2_keyframes
+    ref = {f"{r.quantity}:peak": r.peak_reference for r in cmp.itertuples(index=False)}
+    ref.update({f"{r.quantity}:min": r.min_reference for r in cmp.itertuples(index=False)})
+    return row, ref, curves
+
+
+SHOW = ["pelvic_rotation", "pelvic_obliquity", "pelvic_tilt", "hip_flexion_l", "hip_adduction_l", "knee_flexion_l",
+        "ankle_dorsiflexion_l", "hip_extension_moment_l", "knee_extension_moment_l", "grf_vertical_l"]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--variants", default="default")
+    ap.add_argument("--case", default="step")
+    ap.add_argument("--data-dir", default=str(REPO.parent / "shared" / "data"))
+    ap.add_argument("--out", default=str(REPO / "results" / "benchmarks" / "walking_ablation.parquet"))
+    args = ap.parse_args()
+    rows, ref = [], {}
+    out = Path(args.out)
+    for name in args.variants.split(","):
+        print(f"[ablate] {name}: building and solving", flush=True)
+        row, ref, curves = run_variant(name, VARIANTS[name], args.case, args.data_dir)
+        rows.append(row)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        curves.assign(variant=name).to_parquet(out.with_name(f"{out.stem}_curves_{name}.parquet"))
+        print(f"[ablate] {name}: J {row['objective']:.4f}, {row['optimal_iterations']} its, {row['wall_s']:.0f} s, "
+              f"ZMP inside {row['zmp_inside_share']:.2f}", flush=True)
+    table = pd.DataFrame(rows)
+    prev = pd.read_parquet(out) if out.exists() else None
+    if prev is not None:
+        table = pd.concat([prev[~prev["variant"].isin(table["variant"])], table], ignore_index=True)
+    units = {c: ("s" if c == "wall_s" else "m" if c.endswith("_m") else "deg" if ":" in c and "moment" not in c and "grf" not in c
+                 and not c.endswith((":share", ":r2")) else "N m/kg" if "moment" in c and c.endswith((":peak", ":min"))
+                 else "BW" if "grf" in c and c.endswith((":peak", ":min")) else "s" if c.startswith("effort:") else "") for c in table.columns}
+    write_table(out, table, units, {"reference": "Schwartz 2008 Free"})
+    cols = ["variant", "objective", "optimal_iterations"]
+    print(" | ".join(["variant", "J", "its"] + [f"{q} peak/min (share)" for q in SHOW]))
+    print(" | ".join(["reference", "", ""] + [f"{ref.get(q + ':peak', np.nan):.2f}/{ref.get(q + ':min', np.nan):.2f}" for q in SHOW]))
+    for r in table.to_dict("records"):
+        print(" | ".join([str(r[c]) if c == "variant" else f"{r[c]:.4g}" for c in cols]
+                         + [f"{r.get(q + ':peak', np.nan):.2f}/{r.get(q + ':min', np.nan):.2f} ({r.get(q + ':share', np.nan):.2f})" for q in SHOW]))
+
+
+if __name__ == "__main__":
+    main()

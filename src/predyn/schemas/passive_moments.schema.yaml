@@ -1,0 +1,32 @@
+$schema: https://json-schema.org/draft/2020-12/schema
+title: passive joint moments (predyn.dynamics.passive)
+description: >
+  Double-exponential passive joint moments per DOF, M_ref = k1 exp(k2 (theta - theta_upper))
+  + k3 exp(k4 (theta - theta_lower)) - damping theta_dot, theta = sign q (rad).
+type: object
+required: [source, citation, dofs]
+additionalProperties: false
+properties:
+  source: {type: string}
+  citation: {type: string}
+  licence: {type: string}
+  notes: {type: string}
+  damping_Nms_per_rad: {type: number, minimum: 0}
+  dofs:
+    type: array
+    minItems: 1
+    items:
+      type: object
+      required: [dofs, k, theta_deg]
+      additionalProperties: false
+      properties:
+        reference_coordinate: {type: string, description: the coordinate the coefficients were published for}
+        dofs: {type: array, items: {type: string}, minItems: 1, description: shell patterns of model DOF names}
+        k: {type: array, items: {type: number}, minItems: 4, maxItems: 4, description: "k1 (N m), k2 (1/rad), k3 (N m), k4 (1/rad)"}
+        theta_deg:
+          type: array
+          items: {type: number}
+          minItems: 2
+          maxItems: 2
+          description: theta_lower, theta_upper of the reference coordinate (deg)
+        sign: {enum: [1, -1], description: reference coordinate = sign x model DOF}
