@@ -1,13 +1,33 @@
 # Studies of the lifting task (issue 11 sec. 2 and 4), opt in: config key lifting_studies
 # (config/studies_lifting.yaml). Logic: predyn.tasks.lifting_study. Needs the strength
 # stage (fit_strength) and the fatigue stage (fit_fatigue) rules, included before this file.
+# The Pareto and mass x strength rules exist only when their section is configured; a target
+# of an absent section is answered by rule optin_study_not_configured (studies.smk).
 LS = config.get("lifting_studies", {})
 LS_SURFACES = LS.get("surfaces", "results/strength/fits.parquet")
 LS_REPEATED = {c["name"]: c for c in LS.get("repeated", {}).get("cases", [])}
 
+ALL_TARGETS += [f"results/fatigue/repeated/{c}.parquet" for c in LS_REPEATED]
+
+
 if "pareto" in LS:
 
     ALL_TARGETS += ["results/studies/_aggregate/lifting_pareto/pareto.parquet"]
+
+    rule lifting_pareto:
+        input:
+            task=LS.get("task", "config/tasks/lifting.yaml"),
+        output:
+            table="results/studies/_aggregate/lifting_pareto/pareto.parquet",
+            figure="results/studies/_aggregate/lifting_pareto/pareto.png",
+        log:
+            "results/logs/studies/lifting_pareto.log",
+        conda:
+            "../envs/predyn.yaml"
+        params:
+            study=LS.get("pareto", {}),
+        script:
+            "../scripts/lifting_pareto.py"
 
 
 if "mass_strength" in LS:
@@ -16,41 +36,21 @@ if "mass_strength" in LS:
         "results/studies/_aggregate/lifting_mass_strength/mass_strength.parquet"
     ]
 
-
-ALL_TARGETS += [f"results/fatigue/repeated/{c}.parquet" for c in LS_REPEATED]
-
-
-rule lifting_pareto:
-    input:
-        task=LS.get("task", "config/tasks/lifting.yaml"),
-    output:
-        table="results/studies/_aggregate/lifting_pareto/pareto.parquet",
-        figure="results/studies/_aggregate/lifting_pareto/pareto.png",
-    log:
-        "results/logs/studies/lifting_pareto.log",
-    conda:
-        "../envs/predyn.yaml"
-    params:
-        study=LS.get("pareto", {}),
-    script:
-        "../scripts/lifting_pareto.py"
-
-
-rule lifting_mass_strength:
-    input:
-        task=LS.get("task", "config/tasks/lifting.yaml"),
-        surfaces=LS_SURFACES,
-    output:
-        table="results/studies/_aggregate/lifting_mass_strength/mass_strength.parquet",
-        figure="results/studies/_aggregate/lifting_mass_strength/mass_strength.png",
-    log:
-        "results/logs/studies/lifting_mass_strength.log",
-    conda:
-        "../envs/predyn.yaml"
-    params:
-        study=LS.get("mass_strength", {}),
-    script:
-        "../scripts/lifting_mass_strength.py"
+    rule lifting_mass_strength:
+        input:
+            task=LS.get("task", "config/tasks/lifting.yaml"),
+            surfaces=LS_SURFACES,
+        output:
+            table="results/studies/_aggregate/lifting_mass_strength/mass_strength.parquet",
+            figure="results/studies/_aggregate/lifting_mass_strength/mass_strength.png",
+        log:
+            "results/logs/studies/lifting_mass_strength.log",
+        conda:
+            "../envs/predyn.yaml"
+        params:
+            study=LS.get("mass_strength", {}),
+        script:
+            "../scripts/lifting_mass_strength.py"
 
 
 rule lifting_repeated:

@@ -10,6 +10,7 @@ from pathlib import Path
 
 from predyn.schemas import validate as predyn_validate
 from predyn.studies import load_studies
+from predyn.studies import optin
 
 # predyn's validator first (a failed oneOf says what is expected), then Snakemake's
 # (fills the schema's defaults)
@@ -115,3 +116,20 @@ rule study_aggregate:
         base_dir=lambda w: f"results/studies/{w.study}",
     script:
         "../scripts/study_aggregate.py"
+
+
+# A target of an opt-in study (config/studies_*.yaml) that this run's config lacks: this
+# rule's input function stops the run before any job, naming the --configfile that
+# provides the study (predyn.studies.optin). Configured studies do not match it.
+rule optin_study_not_configured:
+    input:
+        lambda w: optin.check_targets(
+            [w.target], config, config_files=workflow.configfiles
+        ),
+    output:
+        "{target}",
+    wildcard_constraints:
+        target=optin.missing_pattern(config),
+    localrule: True
+    shell:
+        "false"
