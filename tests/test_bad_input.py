@@ -235,3 +235,93 @@ def test_yaml_strict_in_every_reader(tmp_path):
     path.write_text(text.replace(first, f"{first}\n{first}", 1))
     err, msg = _error(load_model, path)
     assert err.field == "name" and "a key given once per mapping" in msg
+
+
+# -- task names across task files -------------------------------------------------------
+def test_two_wholebody_task_files_with_one_task_name(tmp_path):
+    from predyn.tasks.spec import check_task_folders
+    from predyn.tasks.wholebody import load_wholebody_task
+
+    a = _write(tmp_path, _task(WALKING), "walking_a.yaml")
+    b = _write(tmp_path, _task(WALKING), "walking_b.yaml")
+    specs = {str(a): load_wholebody_task(a), str(b): load_wholebody_task(b)}
+    err, msg = _error(check_task_folders, {}, specs, {})
+    assert err.file == str(b) and err.field == "task"
+    assert f"(it is also {a}: field 'task')" in msg and "'walking'" in msg
+
+
+def test_wholebody_and_predict_task_writing_one_folder(tmp_path):
+    from predyn.tasks.spec import check_task_folders, load_tasks
+    from predyn.tasks.wholebody import load_wholebody_task
+
+    predict = load_tasks([str(REPO / "config" / "tasks" / "arm2_lift.yaml")], root=REPO)
+    data = _task(WALKING)
+    data["task"] = "arm2"  # the folder of config/tasks/arm2_lift.yaml
+    wb = _write(tmp_path, data)
+    err, msg = _error(check_task_folders, predict, {str(wb): load_wholebody_task(wb)}, {})
+    assert err.file == str(wb) and err.field == "task"
+    assert "arm2_lift.yaml: field 'task')" in msg and "results/predict/<task>/" in msg
+
+
+# -- studies: values pass the schema of the task field they set; errors name the study file
+STUDIES_WALKING = REPO / "config" / "studies_walking.yaml"
+
+
+def _walking_studies():
+    return yaml.safe_load(STUDIES_WALKING.read_text())["wholebody_studies"]
+
+
+@pytest.mark.parametrize("name, value, text", [
+    ("walking_backpack", -10, "loads.0.mass_lb: -10 is less than the minimum of 0"),
+    ("walking_knee_brace", -20, "the upper limit of knee_flexion_r/l (deg), above their lower limit"),
+    ("walking_body_size", 150, "150 is greater than or equal to the maximum of 100"),
+    ("walking_body_size", 42, "a percentile of config/anthropometry/us_adults_proportional.yaml"),
+])
+def test_wholebody_study_value_outside_the_task_field_schema(monkeypatch, name, value, text):
+    from predyn.tasks.wholebody_study import check_studies
+
+    monkeypatch.chdir(REPO)
+    studies = _walking_studies()
+    k = [s["name"] for s in studies].index(name)
+    studies[k]["values"].append(value)
+    err, msg = _error(check_studies, studies, "config/studies_walking.yaml")
+    assert err.file == "config/studies_walking.yaml"
+    assert err.field == f"wholebody_studies.{k}.values.{len(studies[k]['values']) - 1}"
+    assert "a value of the field it sets" in msg or "a percentile of" in msg
+    assert text in msg and msg.endswith(f"got {value!r}")
+
+
+def test_wholebody_study_case_not_in_the_task(monkeypatch):
+    from predyn.tasks.wholebody_study import check_studies
+
+    monkeypatch.chdir(REPO)
+    studies = _walking_studies()
+    studies[0]["case"] = "stpe"
+    err, msg = _error(check_studies, studies, "config/studies_walking.yaml")
+    assert err.field == "wholebody_studies.0.case" and "a case of config/tasks/walking.yaml" in msg
+
+
+def test_study_errors_name_the_config_file_that_gives_the_section(tmp_path):
+    from predyn.schemas.checks import config_source
+
+    extra = tmp_path / "studies.yaml"
+    extra.write_text(STUDIES_WALKING.read_text())
+    files = [str(REPO / "config" / "config.yaml"), str(extra)]
+    assert config_source("wholebody_studies", files) == str(extra)
+    assert config_source("predict", files) == files[0]
+    extra.write_text(STUDIES_WALKING.read_text() + "wholebody_studies: []\n")
+    err, msg = _error(config_source, "predict", files)
+    assert err.file == str(extra) and err.field == "wholebody_studies" and "a key given once per mapping" in msg
+
+
+def test_predict_study_value_outside_the_task_field_schema():
+    from predyn.studies import load_studies
+
+    section = {"run": [{"name": "s", "task": "config/tasks/arm2_lift.yaml", "case": "lift",
+                        "grid": {"load_N": [0, 10], "control_points": [3]}}]}
+    err, msg = _error(load_studies, section, root=REPO, source="config/my_studies.yaml")
+    assert err.file == "config/my_studies.yaml" and err.field == "studies.run.0.grid.control_points"
+    assert "transcription.control_points: 3 is less than the minimum of 4" in msg
+    section["run"][0]["grid"] = {"torque_limit_Nm": [-5]}
+    err, msg = _error(load_studies, section, root=REPO, source="config/my_studies.yaml")
+    assert err.field == "studies.run.0.grid.torque_limit_Nm" and "torque_limits" in msg and "got -5" in msg

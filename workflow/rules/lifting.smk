@@ -1,10 +1,13 @@
 # Box lifting (issue 11; book ch. 8): both stages of a lifting case in one job, its tables
 # (the contract's plus grf, zmp and box) and figures. Logic: predyn.tasks.lifting.
 from predyn.tasks.lifting import load_lifting_task
+from predyn.tasks.spec import check_task_folders
 
 _LIFT_SPECS = {
     f: load_lifting_task(f) for f in config["predict"].get("lifting_tasks", [])
 }
+# one task name per results/predict/<task>/ across predict, whole-body and lifting files
+check_task_folders(_TASK_SPECS, _WB_SPECS, _LIFT_SPECS)
 LIFT_CASES = [(s.name, c, f) for f, s in _LIFT_SPECS.items() for c in s.cases]
 LIFT_FILE = {(t, c): f for t, c, f in LIFT_CASES}
 

@@ -36,9 +36,14 @@ rule predict_wholebody:
 
 
 # -- cause-and-effect studies (config key wholebody_studies; opt in) ---------------------
-from predyn.tasks.wholebody_study import start_input, study_points
+from predyn.tasks.wholebody_study import check_studies, start_input, study_points
 
-WB_STUDIES = {s["name"]: s for s in config.get("wholebody_studies", [])}
+# checked here (task, case, each value against the task field it sets); errors name the
+# config file that gives wholebody_studies
+WB_STUDIES = check_studies(
+    config.get("wholebody_studies", []),
+    config_source("wholebody_studies", workflow.configfiles),
+)
 WB_STUDY_POINTS = {n: [d for d, _ in study_points(s)] for n, s in WB_STUDIES.items()}
 ALL_TARGETS += [
     f"results/studies/_aggregate/{n}/comparison.parquet" for n in WB_STUDIES

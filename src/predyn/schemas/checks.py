@@ -10,7 +10,7 @@ import re
 
 from predyn.errors import InputError
 
-__all__ = ["check_bounds", "check_unique", "per_dof", "unique_config_names"]
+__all__ = ["check_bounds", "check_unique", "config_source", "per_dof", "unique_config_names"]
 
 
 def check_unique(items, what):
@@ -22,6 +22,21 @@ def check_unique(items, what):
             f0, fld0 = seen[name]
             raise InputError(file, field, f"a {what} name used once (it is also {f0}: field '{fld0}')", name)
         seen[name] = (str(file), str(field))
+
+
+def config_source(key, files, default="config/config.yaml"):
+    """The config file that gives the top-level `key` (the last of `files` with it, as
+    Snakemake's --configfile files override in order): the file an error in that section
+    names. Each file is read strictly (predyn.schemas.read_yaml: a duplicate key or a
+    non-finite number is an InputError naming it)."""
+    from predyn.schemas import read_yaml
+
+    found = default
+    for f in files or []:
+        data = read_yaml(f)
+        if isinstance(data, dict) and key in data:
+            found = str(f)
+    return found
 
 
 def unique_config_names(config, source="config/config.yaml"):

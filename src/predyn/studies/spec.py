@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Callable
 
 from predyn.errors import InputError
+from predyn.schemas import load_schema
 from predyn.schemas.checks import check_bounds
 
 __all__ = [
@@ -54,6 +55,9 @@ class Parameter:
     overrides: Callable = field(default=lambda value, options: {})
     nlp: Callable = field(default=lambda value, setup, options: {})
     dtype: str = "number"  # "number", "integer" or "string" (values in paths and tables)
+    # JSON schema every value passes: the schema of the task field the parameter sets
+    schema: dict | None = None
+    field: str = ""  # that task field, for messages
 
 
 def _load_name(setup, options):
@@ -95,6 +99,7 @@ register_parameter(Parameter(
     "magnitude of the task's external load, straight down (-Y): NLP parameter load:<name> = (0, -v, 0) N; "
     "the load is the task's only one or the study's options.load",
     nlp=_load_nlp,
+    schema={"type": "number", "minimum": 0}, field="the load's magnitude (N, downward)",
 ))
 register_parameter(Parameter(
     "torque_limit_Nm", "nlp", "N m",
@@ -102,12 +107,14 @@ register_parameter(Parameter(
     "(the case's torque_limits is set to v as well, so terms normalised by it agree)",
     overrides=lambda value, options: {"torque_limits": float(value)},
     nlp=_torque_nlp,
+    schema={"type": "number", "exclusiveMinimum": 0}, field="torque_limits (a symmetric limit, N m)",
 ))
 register_parameter(Parameter(
     "control_points", "structural", "",
     "B-spline control points per DOF (transcription.control_points)",
     overrides=lambda value, options: {"transcription": {"control_points": int(value)}},
     dtype="integer",
+    schema=load_schema("task")["$defs"]["transcription"]["properties"]["control_points"], field="transcription.control_points",
 ))
 
 
@@ -253,6 +260,17 @@ class _Text(str):
         return str(self)
 
 
+def _check_schema(par, v, field, source):
+    """A study value against the schema of the task field its parameter sets."""
+    if par.schema is None:
+        return
+    import jsonschema
+
+    err = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(par.schema).iter_errors(v))
+    if err is not None:
+        raise InputError(source, field, f"a value of the task field it sets ({par.field}: {err.message})", v)
+
+
 def _study(entry, k, root, source, check_tasks=True, table_schema=None):
     where = f"studies.run.{k}"
     name = entry["name"]
@@ -295,6 +313,7 @@ def _study(entry, k, root, source, check_tasks=True, table_schema=None):
                 raise InputError(vsource, field, "an integer", row[n])
             if PARAMETERS[n].dtype == "integer":
                 row[n] = int(row[n])
+            _check_schema(PARAMETERS[n], row[n], field, vsource)
         path = "/".join(f"{n}={format_value(row[n])}" for n in names)
         check_bounds(row, vsource, vwhere if table is None else line_field(lines, i))
         if path in seen:

@@ -183,3 +183,11 @@ def load_tasks(files, root=None):
     specs = {f: load_task(f, root=root) for f in files}
     check_unique(((s.name, f, "task") for f, s in specs.items()), "task (results/predict/<task>/)")
     return specs
+
+
+def check_task_folders(*groups):
+    """Task names across the kinds of task files: groups are {file: spec} mappings (the
+    predict tasks', the whole-body tasks', the lifting tasks'); each `task:` name writes
+    results/predict/<task>/, so a name given by two files (of one kind or of two) is an
+    error naming both files, before Snakemake sees two rules for one output."""
+    check_unique(((s.name, f, "task") for g in groups for f, s in g.items()), "task (results/predict/<task>/)")

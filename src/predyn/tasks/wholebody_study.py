@@ -71,6 +71,65 @@ def study_points(study, where="config"):
     return points
 
 
+def _value_schemas(task, mfile, model):
+    """{parameter: (task field it sets, JSON schema of that field)} of a study's task: the
+    values of a study must pass the schema of the field they set."""
+    from predyn.schemas import load_schema
+
+    out = {}
+    loads = [j for j, ld in enumerate(task.data.get("loads", [])) if ld.get("name") == "backpack"]
+    if loads:
+        mass = load_schema("wholebody_task")["$defs"]["load"]["properties"]["mass_lb"]
+        out["backpack_lb"] = (f"{task.path}: loads.{loads[0]}.mass_lb", mass)
+    knees = [model.joints[model.joint_index(f"knee_flexion_{s}")] for s in "rl" if f"knee_flexion_{s}" in model.dof_names]
+    if knees:
+        lo = max(float(np.rad2deg(j.lower)) for j in knees)
+        out["knee_flexion_max_deg"] = (f"{mfile}: the upper limit of knee_flexion_r/l (deg), above their lower limit",
+                                       {"type": "number", "exclusiveMinimum": lo})
+    out["body_percentile"] = ("the case's body, a percentile (%)", {"type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 100})
+    return out
+
+
+def check_studies(studies, where="config"):
+    """{name: study} of the config's `wholebody_studies` entries, checked when the workflow
+    is parsed; errors name `where` (the config file that gives the section): names used
+    once, the point list (study_points), the task file (a whole-body task with the case),
+    and every value against the schema of the task field it sets (backpack_lb: a load's
+    mass_lb >= 0; knee_flexion_max_deg: above the knee's lower limit; body_percentile: in
+    (0, 100) and a row of the anthropometry table)."""
+    import jsonschema
+
+    from predyn.tasks.wholebody import _model_for_checks, load_wholebody_task
+
+    out = {}
+    for k, study in enumerate(studies or []):
+        field = f"wholebody_studies.{k}"
+        if study["name"] in out:
+            raise InputError(where, f"{field}.name", "a study name used once", study["name"])
+        study_points(study, where)
+        task = load_wholebody_task(study["task"])
+        if study["case"] not in task.cases:
+            raise InputError(where, f"{field}.case", f"a case of {study['task']} ({', '.join(task.cases)})", study["case"])
+        par = study["parameter"]
+        schemas = _value_schemas(task, *_model_for_checks(task))
+        if par not in schemas:
+            raise InputError(where, f"{field}.parameter", f"a parameter the task {study['task']} has a field for", par)
+        target, schema = schemas[par]
+        for i, v in enumerate(study["values"]):
+            err = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(schema).iter_errors(v))
+            if err is not None:
+                raise InputError(where, f"{field}.values.{i}", f"a value of the field it sets ({target}: {err.message})", v)
+            if par == "body_percentile":
+                if "anthropometry" not in study:
+                    raise InputError(where, f"{field}.anthropometry", "an anthropometry table file for body_percentile")
+                try:
+                    percentile_body(study["anthropometry"], study.get("sex", "male"), float(v))
+                except InputError as exc:
+                    raise InputError(where, f"{field}.values.{i}", f"a percentile of {exc.file} ({exc.field}: {exc.expected})", v) from None
+        out[study["name"]] = study
+    return out
+
+
 def previous_point(study, point):
     """The point a `warm_start: previous` study starts `point` from (None: the guess)."""
     dirs = [d for d, _ in study_points(study)]
