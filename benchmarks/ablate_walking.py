@@ -70,10 +70,15 @@ VARIANTS = {
     "pelvis_held": lambda d: _terms(d, add=[{"type": "dof_value", "mode": "path", "dof": "pelvis_rotation", "value": 0.0,
                                              "tolerance": 6.0, "unit": "deg"}]),
     "hip_rotation_60": _limits({"hip_rotation_*": 60.0}),
+    # one normaliser for the three hip axes: an effort that does not depend on which of
+    # the ball joint's Euler axes carries a moment
+    "hip_isotropic": _limits({"hip_adduction_*": 216.0, "hip_rotation_*": 216.0}),
+    "hip_isotropic_150": _limits({"hip_flexion_*": 150.0, "hip_adduction_*": 150.0, "hip_rotation_*": 150.0}),
+    "passive": lambda d: {**d, "passive_moments": {"table": "config/passive/anderson1999.yaml"}},
     "trunk_rotation_60": _limits({"spine*_rotation": 60.0}),
-    "leg_gap": lambda d: _terms(d, add=[{"type": "self_avoidance", "mode": "path", "pairs": [
-        {"a": "heel_r", "b": "heel_l", "radius_a_m": 0.045, "radius_b_m": 0.045},
-        {"a": "toe_r", "b": "toe_l", "radius_a_m": 0.05, "radius_b_m": 0.05}]}]),
+    "leg_gap": lambda d: _terms(d, add=[{"type": "point_distance", "mode": "path", "pairs": [
+        {"a": "heel_r", "b": "heel_l", "min_m": 0.09}, {"a": "toe_r", "b": "toe_l", "min_m": 0.10},
+        {"a": "ankle_r", "b": "ankle_l", "min_m": 0.11}]}]),
 }
 
 

@@ -519,6 +519,8 @@ def glob_match(names, patterns):
 # the task-specific terms live in their own modules and register here
 from predyn.predict.lifting_terms import LIFTING_TERMS  # noqa: E402
 from predyn.predict.strength_terms import StrengthLimits  # noqa: E402
+from predyn.predict.gait_terms import GAIT_TERMS  # noqa: E402
 
 TERMS.update({cls.kind: cls for cls in LIFTING_TERMS})
 TERMS[StrengthLimits.kind] = StrengthLimits
+TERMS.update({cls.kind: cls for cls in GAIT_TERMS})

@@ -1,0 +1,91 @@
+"""Terms of the realism work (issue 17): the ground's vertical free moment bounded by
+torsional friction, and minimum distances between the legs in the ground plane.
+Registered in predyn.predict.terms.TERMS (the catalogue's one registry)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from predyn.predict.terms import Term, _common
+
+__all__ = ["FreeMoment", "PointDistance", "GAIT_TERMS"]
+
+
+@dataclass
+class FreeMoment(Term):
+    """Each supporting foot's vertical free moment (the two-step GRF's m_y share) held by
+    torsional friction: |m_y| <= c F_y, rows c F_y - m_y >= 0 and c F_y + m_y >= 0 (N m,
+    scaled by body weight x 1 m). c (m, `max_ratio_m`) is the torsional friction's lever
+    arm, a task parameter (docs/realism.md probes 0.003 and 0.01 m). Without it the ground pays for any yaw momentum and nothing rewards arm swing (Park
+    2008, J Biomech 41:1417; Collins et al. 2009, Proc R Soc B 276:3679)."""
+
+    needs_dynamics = True
+    kind = "free_moment"
+    schema_props = {"max_ratio_m": {"type": "number", "exclusiveMinimum": 0,
+                                    "description": "c: |free moment| <= c x vertical force (m)"}}
+    ratio: float = 0.01
+
+    @classmethod
+    def from_spec(cls, spec, ctx):
+        return cls(**_common(spec), ratio=float(spec.get("max_ratio_m", 0.01)))
+
+    def value(self, nodes):
+        d = nodes[0]
+        rows = []
+        for s in d.phase.supports:
+            f, _, my = d.grf[s.side]
+            rows += [self.ratio * f[1] - my, self.ratio * f[1] + my]
+        return ca.vertcat(*rows)
+
+    def bounds(self, nodes):
+        return 0.0, np.inf, nodes[0].body.mass * nodes[0].body.gravity
+
+    def labels(self, n):
+        return [f"{s} {k}" for s in ("first", "second") for k in ("c Fy - m", "c Fy + m")][:n]
+
+
+@dataclass
+class PointDistance(Term):
+    """Distances between pairs of points in chosen global axes (default x, z: the ground
+    plane, Y up) at least min_m (m): the legs kept apart, as PredSim keeps the calcanei
+    >= 9 cm, the toes >= 10 cm and the tibiae >= 11 cm apart (Falisse et al. 2019, J R Soc
+    Interface 16:20190402; KULeuvenNeuromechanics/PredSim default settings). Rows:
+    |p_a - p_b|_axes - min_m >= 0 (m)."""
+
+    kind = "point_distance"
+    schema_props = {"pairs": {"type": "array", "minItems": 1, "items": {
+        "type": "object", "required": ["a", "b", "min_m"], "additionalProperties": False,
+        "properties": {"a": {"type": "string"}, "b": {"type": "string"}, "min_m": {"type": "number", "minimum": 0}}}},
+        "axes": {"type": "array", "items": {"enum": ["x", "y", "z"]}, "minItems": 1}}
+    pairs: tuple = ()
+    axes: tuple = (0, 2)
+
+    @classmethod
+    def from_spec(cls, spec, ctx):
+        names = {p.name for p in ctx.model.points}
+        for k, p in enumerate(spec["pairs"]):
+            for end in ("a", "b"):
+                if p[end] not in names:
+                    from predyn.errors import InputError
+
+                    raise InputError(ctx.path, f"terms.point_distance.pairs.{k}.{end}", f"a point of model {ctx.model.name}", p[end])
+        axes = tuple("xyz".index(a) for a in spec.get("axes", ["x", "z"]))
+        return cls(**_common(spec), pairs=tuple((p["a"], p["b"], float(p["min_m"])) for p in spec["pairs"]), axes=axes)
+
+    def value(self, nodes):
+        d = nodes[0]
+        ax = list(self.axes)
+        # a smooth norm (1 mm floor): the distance's gradient is defined where points meet
+        return ca.vertcat(*[ca.sqrt(ca.sumsqr((d.position(a) - d.position(b))[ax]) + 1e-6) - m for a, b, m in self.pairs])
+
+    def bounds(self, nodes):
+        return 0.0, np.inf, 1.0
+
+    def labels(self, n):
+        return [f"{a}-{b}" for a, b, _ in self.pairs][:n]
+
+
+GAIT_TERMS = (FreeMoment, PointDistance)

@@ -1,0 +1,64 @@
+"""The realism terms (predyn.predict.gait_terms) against closed forms on hand-built nodes,
+and their catalogue entries (schema, errors)."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from predyn.errors import InputError
+from predyn.model import load_model
+from predyn.predict.gait_terms import FreeMoment, PointDistance
+from predyn.predict.terms import TERMS, TermContext, term_schema
+
+from conftest import REPO
+
+
+def _node(grf, supports=("l",), positions=None):
+    phase = SimpleNamespace(supports=tuple(SimpleNamespace(side=s) for s in supports))
+    body = SimpleNamespace(mass=70.0, gravity=9.81)
+    return SimpleNamespace(phase=phase, grf=grf, body=body, position=lambda n: ca.DM(positions[n]))
+
+
+def test_free_moment_rows_are_the_torsional_friction_cone():
+    c = 0.01
+    term = FreeMoment(mode="path", ratio=c)
+    fy = 650.0
+    for my, inside in ((0.0, True), (0.5 * c * fy, True), (-0.99 * c * fy, True), (1.2 * c * fy, False), (-1.5 * c * fy, False)):
+        node = _node({"l": (np.array([10.0, fy, -5.0]), (0.1, 0.0), my)})
+        v, lo, hi, sc = (np.asarray(a, float).ravel() for a in term.rows([node]))
+        np.testing.assert_allclose(v * sc, [c * fy - my, c * fy + my], rtol=1e-12)
+        assert bool(np.all(v >= lo)) is inside
+        np.testing.assert_allclose(sc, 70.0 * 9.81)
+
+
+def test_free_moment_has_two_rows_per_supporting_foot():
+    node = _node({"l": (np.array([0, 300.0, 0]), (0, 0), 1.0), "r": (np.array([0, 350.0, 0]), (0, 0), -2.0)}, ("l", "r"))
+    v = np.asarray(ca.DM(FreeMoment(ratio=0.005).value([node]))).ravel()
+    np.testing.assert_allclose(v, [1.5 - 1.0, 1.5 + 1.0, 1.75 + 2.0, 1.75 - 2.0])
+
+
+def test_point_distance_in_the_ground_plane():
+    pos = {"heel_r": [0.10, 0.02, 0.05], "heel_l": [0.13, 0.30, -0.02], "toe_r": [0.3, 0.0, 0.06], "toe_l": [0.3, 0.0, -0.06]}
+    term = PointDistance(pairs=(("heel_r", "heel_l", 0.09), ("toe_r", "toe_l", 0.10)), axes=(0, 2))
+    v = np.asarray(ca.DM(term.value([_node({}, positions=pos)]))).ravel()
+    # the vertical offset (y) does not count: a swing heel above the stance heel is not apart
+    expect = [np.hypot(0.03, 0.07) - 0.09, 0.12 - 0.10]
+    np.testing.assert_allclose(v, expect, atol=1e-5)
+
+
+def test_catalogue_entries_and_a_point_not_on_the_model():
+    assert TERMS["free_moment"] is FreeMoment and TERMS["point_distance"] is PointDistance
+    import jsonschema
+
+    schema = term_schema()
+    jsonschema.validate({"type": "free_moment", "mode": "path", "max_ratio_m": 0.01}, schema)
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate({"type": "free_moment", "mode": "path", "max_ratio_m": -1}, schema)
+    model = load_model(REPO / "config" / "models" / "wholebody.yaml")
+    ctx = TermContext(model=model, body=None, params=None, task={}, path="walking.yaml", actuated_names=[])
+    with pytest.raises(InputError, match=r"walking\.yaml.*pairs\.0\.b.*heal_l"):
+        PointDistance.from_spec({"type": "point_distance", "pairs": [{"a": "heel_r", "b": "heal_l", "min_m": 0.09}]}, ctx)
