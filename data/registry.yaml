@@ -111,6 +111,7 @@ files:
   citation: Rajagopal et al. (2016) IEEE TBME, doi:10.1109/TBME.2016.2586891 (example walk of the full-body model, opensim-org/opensim-models Pipelines/Rajagopal)
   used_by:
   - mocap trial rajagopal2016_walk (IK, events, cycles, GRF, inverse dynamics)
+  - validate rajagopal_vs_schwartz2008
 - path: mocap_walking/rajagopal2016_walk/static_walk_1.trc
   status: COPIED
   sha256: 8ff9c30d14e6d9da82bcf0d4a23f1dd283603ae1093d4aad1badf521df1b9ffe
@@ -124,6 +125,7 @@ files:
   citation: Rajagopal et al. (2016) IEEE TBME, doi:10.1109/TBME.2016.2586891 (example walk of the full-body model, opensim-org/opensim-models Pipelines/Rajagopal)
   used_by:
   - mocap trial rajagopal2016_walk (IK, events, cycles, GRF, inverse dynamics)
+  - validate rajagopal_vs_schwartz2008
 - path: mocap_walking/rajagopal2016_walk/grf_walk.mot
   status: COPIED
   sha256: 570d1573242d7d4bf657abf04bac53706a3a3708fdbd86e86960a854e14bd3fa
@@ -137,6 +139,7 @@ files:
   citation: Rajagopal et al. (2016) IEEE TBME, doi:10.1109/TBME.2016.2586891 (example walk of the full-body model, opensim-org/opensim-models Pipelines/Rajagopal)
   used_by:
   - mocap trial rajagopal2016_walk (IK, events, cycles, GRF, inverse dynamics)
+  - validate rajagopal_vs_schwartz2008
 - path: mocap_walking/rajagopal2016_walk/grf_walk.xml
   status: COPIED
   sha256: dcf33520077980144eb1218159bd3644cc8c467545fbcf51ed4b0257d3463ae8
@@ -150,6 +153,7 @@ files:
   citation: Rajagopal et al. (2016) IEEE TBME, doi:10.1109/TBME.2016.2586891 (example walk of the full-body model, opensim-org/opensim-models Pipelines/Rajagopal)
   used_by:
   - mocap trial rajagopal2016_walk (IK, events, cycles, GRF, inverse dynamics)
+  - validate rajagopal_vs_schwartz2008
 - path: mocap_walking/rajagopal2016_walk/ik_setup_walk.xml
   status: COPIED
   sha256: 0fd3b4e003b22dd581d8e976f468a85fe7be157adf3cc09b50c189aa14dc7059
@@ -175,6 +179,7 @@ files:
   citation: c3d.org test suite Sample01 (Eb015pr.c3d, created with ADTech AMASS, 1989), as kept in kineticstoolkit data/c3d_test_suite
   used_by:
   - mocap trial c3d_sample01_walk (IK, events, cycles, GRF, inverse dynamics)
+  - validate c3d_sample01_vs_schwartz2008
 - path: mocap_walking/c3d_org_sample01/readme_sample01.txt
   status: COPIED
   sha256: b46554a66e94b6c2bf2225768578050c2e7eac8550c58a25df8ecaafb6405bd0
@@ -422,6 +427,8 @@ files:
   citation: Schwartz MH, Rozumalski A, Trost JP (2008) The effect of walking speed on the gait of typically developing children. J Biomech 41(8):1639-1650 (supplementary spreadsheet)
   used_by:
   - validate walking_vs_schwartz2008
+  - validate rajagopal_vs_schwartz2008
+  - validate c3d_sample01_vs_schwartz2008
   - validate_walking (predicted walking vs Schwartz 2008 and the measured walk)
   - 'predict walking: initial guess from the Schwartz 2008 mean curves (else a fallback guess)'
 - path: normative/schwartz2008/schwartz2008_joint_moments_Nm_per_kg.csv
@@ -527,8 +534,7 @@ files:
   licence: zlib (RBDL addons/muscle/LICENSE) for the machine-parsed arrays; the numbers are Table 3 of the cited paper
   citation: Anderson DE, Madigan ML, Nussbaum MA (2007) J Biomech 40(14):3105-3113, Table 3, as transcribed in rbdl/rbdl d2ca037245722504b60c90c439cb5ed028c2b33a addons/muscle/Millard2016TorqueMuscle.cc
     (Anderson2007Table3Mean/Std)
-  used_by:
-  - tests only (compared with the project copy in config/)
+  used_by: []
 - path: strength/freylaw2012_elbow_peak_torque_65deg_UNVERIFIED.csv
   status: TRANSCRIBED
   sha256: 20bb9aad2da74ff9f91106dea0fc00e9437a6ba3f8ddbb9201352933faefa23c
@@ -546,8 +552,7 @@ files:
     vendored: data/transcribed/fatigue/three_compartment_model_constants.csv
   licence: numbers typed by the project, each row with its source (MANIFEST sec. 7); no third-party text
   citation: Frey-Law LA, Looft JM, Heitsman J (2012) J Biomech 45:1803 (PMC3397684); MyoHub/myosuite 8928f49f79b4be344e1bfbc6a72f404ebd0630dc myosuite/envs/myo/fatigue.py; Looft et al. 2018 (PMC6092960)
-  used_by:
-  - tests only (compared with the project copy in config/)
+  used_by: []
 - path: fatigue/endurance_time_power_model_FreyLawAvin2010.csv
   status: TRANSCRIBED
   sha256: a8fe1e10c732105c79bf0f95e235a79945c67b4bc5abcb33423239b65b24ac46
@@ -556,8 +561,7 @@ files:
     vendored: data/transcribed/fatigue/endurance_time_power_model_FreyLawAvin2010.csv
   licence: numbers typed by the project from a third-party transcription; no licence stated
   citation: Frey Law LA, Avin KG (2010) Ergonomics 53(1):109-129, Table 2 (PMC2891087); THIRD_PARTY_CORROBORATED / THIRD_PARTY_SINGLE rows
-  used_by:
-  - tests only (compared with the project copy in config/)
+  used_by: []
 - path: fatigue/rakshit2021_3CCr_params_UNVERIFIED.csv
   status: TRANSCRIBED
   sha256: 34a3ea226e119755f85bb4ddb4f51b832b22ff2d02b55678534e011eeabfd468

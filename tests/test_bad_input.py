@@ -325,3 +325,90 @@ def test_predict_study_value_outside_the_task_field_schema():
     section["run"][0]["grid"] = {"torque_limit_Nm": [-5]}
     err, msg = _error(load_studies, section, root=REPO, source="config/my_studies.yaml")
     assert err.field == "studies.run.0.grid.torque_limit_Nm" and "torque_limits" in msg and "got -5" in msg
+
+
+# -- motion capture: a TRC cut mid-line, a force clock that does not match the markers' ---
+def _markers(n=50, rate=50.0, k=6):
+    import numpy as np
+
+    t = np.arange(n) / rate
+    rng = np.random.default_rng(3)
+    base = rng.uniform(-0.5, 0.5, (k, 3)) + [0.0, 1.0, 0.0]
+    return t, {f"m{i}": base[i] + 0.01 * np.sin(t)[:, None] for i in range(k)}
+
+
+def test_trc_cut_in_the_middle_of_its_last_line(tmp_path):
+    from predyn.mocap.readers import read_trc
+    from predyn.mocap.writers import write_trc
+
+    t, markers = _markers()
+    path = write_trc(tmp_path / "walk.trc", markers, time=t)
+    text = path.read_text()
+    last = text.rstrip("\n").split("\n")[-1]
+    cut = "\t".join(last.split("\t")[: 2 + 3 * 2 + 1])  # 2 whole markers and one coordinate
+    path.write_text(text.rstrip("\n")[: -len(last)] + cut[:-2])
+    line = len(text.rstrip("\n").split("\n"))
+    err, msg = _error(read_trc, path)
+    assert err.file == str(path) and err.field == f"line {line}"
+    assert "a complete last frame of 20 fields" in msg and "ends in the middle of this line" in msg and "9 fields" in msg
+
+
+def test_trc_row_with_a_marker_cut_between_its_coordinates(tmp_path):
+    from predyn.mocap.readers import read_trc
+    from predyn.mocap.writers import write_trc
+
+    t, markers = _markers()
+    path = write_trc(tmp_path / "walk.trc", markers, time=t)
+    lines = path.read_text().split("\n")
+    lines[10] = "\t".join(lines[10].split("\t")[:7])  # Frame#, Time, one marker and 2 of 3
+    path.write_text("\n".join(lines))
+    err, msg = _error(read_trc, path)
+    assert err.field == "line 11" and "whole X Y Z triplets" in msg and "7 fields" in msg
+
+
+def test_force_clock_twice_as_long_as_the_markers(tmp_path):
+    import numpy as np
+
+    from predyn.mocap.readers import read_force_csv, read_trc
+    from predyn.mocap.trials import _check_clocks
+    from predyn.mocap.writers import write_trc
+
+    t, markers = _markers(n=126, rate=50.0)  # 2.5 s
+    trial = read_trc(write_trc(tmp_path / "walk.trc", markers, time=t))
+    n = 2 * 250 + 1  # 5.0 s at 100 Hz: a file written at twice the rate it declares
+    tf = np.arange(n) / 100.0
+    forces = np.column_stack([tf, np.zeros(n), np.full(n, 700.0), np.zeros(n), np.zeros((n, 3))])
+    csv = tmp_path / "grf.csv"
+    np.savetxt(csv, forces, delimiter=",")
+    err, msg = _error(_check_clocks, trial, read_force_csv(csv), csv, "mocap.trials[walk].forces")
+    assert err.file == str(csv) and err.field == "mocap.trials[walk].forces (plate plate1 time)"
+    assert "a clock spanning the markers' 0-2.5 s" in msg and "forces.time_offset_s" in msg and "got '0-5 s'" in msg
+    np.savetxt(csv, forces[:251], delimiter=",")  # the same plate over the markers' 2.5 s: accepted
+    _check_clocks(trial, read_force_csv(csv), csv, "mocap.trials[walk].forces")
+
+
+def test_force_clock_checked_when_a_trial_is_loaded(tmp_path):
+    """The shared subject01 walk with its GRF clock stretched twice: load_trial refuses it."""
+    from predyn.mocap.trials import load_trial
+
+    cfg = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    data = (REPO / cfg["data_dir"]).resolve()
+    spec = copy.deepcopy(next(t for t in cfg["mocap"]["trials"] if t["name"] == "subject01_walk1"))
+    src = data / spec["forces"]["file"]
+    if not src.is_file():
+        pytest.skip(f"shared data not present at {data}")
+    lines = src.read_text().split("\n")
+    end = next(i for i, s in enumerate(lines) if s.strip().lower() == "endheader")
+    for i in range(end + 2, len(lines)):
+        f = lines[i].split()
+        if f:
+            lines[i] = "\t".join([f"{2 * float(f[0]):.6f}"] + f[1:])
+    bad = tmp_path / "grf.mot"
+    bad.write_text("\n".join(lines))
+    spec["forces"]["file"] = str(bad)
+    for key in ("markers", "marker_set"):
+        spec[key] = str((data / spec[key]) if key == "markers" else (REPO / spec[key]))
+    spec["static"]["markers"] = str(data / spec["static"]["markers"])
+    spec["forces"].pop("external_loads", None)
+    err, msg = _error(load_trial, spec, data, REPO)
+    assert err.file == str(bad) and "plate" in err.field and "a clock spanning the markers' 0-2.5 s" in msg

@@ -16,7 +16,7 @@ MOCAP.setdefault("trials", [])
 mocap_wf.check_mocap_extras(MOCAP, schema_dir=Path(workflow.basedir) / "schemas")
 validate(mocap_wf.split_mocap_config(MOCAP)[0], "../schemas/mocap.schema.yaml")
 MOCAP_TRIALS = mocap_wf.trial_specs(MOCAP)
-MOCAP_AVAILABLE = mocap_wf.available_trials(MOCAP, DATA_DIR)
+MOCAP_AVAILABLE = mocap_wf.available_trials(MOCAP, DATA_DIR, log=DATA_LOG)
 MOCAP_WITH_FORCES = [t for t in MOCAP_AVAILABLE if "forces" in MOCAP_TRIALS[t]]
 MOCAP_TRIAL_RE = "|".join(MOCAP_AVAILABLE) or "(?!)"
 SYNTHETIC = mocap_wf.synthetic_settings(MOCAP)

@@ -10,7 +10,7 @@ VALIDATE = config.setdefault("validate", {})
 validate(VALIDATE, "../schemas/validate.schema.yaml")
 VALIDATE_COMPARISONS = validate_cmp.comparisons(VALIDATE)
 VALIDATE_AVAILABLE = validate_cmp.available_comparisons(
-    VALIDATE, MOCAP_AVAILABLE, MOCAP_TRIALS, DATA_DIR
+    VALIDATE, MOCAP_AVAILABLE, MOCAP_TRIALS, DATA_DIR, log=DATA_LOG
 )
 
 

@@ -19,6 +19,7 @@ from predyn.data.fetch import (
     load_registry,
     missing,
     mirror_from_env,
+    skip_message,
     skipped_stages,
 )
 
@@ -32,5 +33,6 @@ __all__ = [
     "load_registry",
     "missing",
     "mirror_from_env",
+    "skip_message",
     "skipped_stages",
 ]

@@ -11,19 +11,18 @@ import argparse
 import sys
 from pathlib import Path
 
-from predyn.data.fetch import FetchError, data_dir, fetch, load_registry, mirror_from_env, missing, skipped_stages
+from predyn.data.fetch import FetchError, data_dir, fetch, load_registry, mirror_from_env, missing, skip_message
 
 TAG = "[predyn.data]"
 
 
-def _summary(n, absent, root, out):
+def _summary(n, absent, root, out, list_files=True):
     if not absent:
         print(f"{TAG} all {n} files present and verified in {root}", file=out)
         return
-    print(f"{TAG} {len(absent)} of {n} files missing in {root}: {', '.join(e.path for e in absent)}", file=out)
-    stages = skipped_stages(absent)
-    if stages:
-        print(f"{TAG} skipped for want of them: " + "; ".join(stages), file=out)
+    if list_files:
+        print(f"{TAG} missing ({len(absent)} of {n}): {', '.join(e.path for e in absent)}", file=out)
+    print(skip_message(root, absent, n), file=out)
 
 
 def main(argv=None) -> int:
@@ -68,7 +67,7 @@ def main(argv=None) -> int:
     fetched = sum(r.state == "fetched" for r in results)
     print(f"{TAG} {fetched} fetched, {sum(r.state == 'present' for r in results)} already present, "
           f"{len(absent)} failed", file=err)
-    _summary(len(entries), absent, root, err)
+    _summary(len(entries), absent, root, err, list_files=False)  # each named above
     return 1 if absent else 0
 
 

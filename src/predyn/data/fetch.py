@@ -180,11 +180,17 @@ def _pooch(root: Path, name: str, url: str, sha: str, retries: int):
                         retry_if_failed=retries, allow_updates=True)
 
 
+class _Rejected(ValueError):
+    """A made file whose hash is wrong (the message is the reason as it is)."""
+
+
 def _reason(exc: BaseException) -> str:
     msg = str(exc)
-    m = re.search(r"expected\s+'?(\w+)'?.*?got\s+'?(\w+)'?", msg, re.S) if "hash" in msg.lower() else None
-    if m:
-        return f"sha256 mismatch (expected {m.group(1)}, got {m.group(2)}): rejected, nothing kept"
+    if isinstance(exc, _Rejected):
+        return msg
+    hexes = re.findall(r"\b[0-9a-f]{64}\b", msg) if "hash" in msg.lower() else []
+    if len(hexes) >= 2:  # pooch's and our message: the expected hash, then the one found
+        return f"sha256 mismatch (expected {hexes[0]}, got {hexes[1]}): rejected, nothing kept"
     name = type(exc).__name__
     first = msg.strip().splitlines()[0] if msg.strip() else ""
     if "ConnectionError" in name or "Max retries" in msg or "Failed to establish" in msg:
@@ -239,8 +245,8 @@ def _fetch_derived(entry: DataEntry, root: Path, url: str, retries: int) -> None
         POSTPROCESSORS[entry.postprocess["name"]](original, Path(tmp), **(entry.postprocess.get("args") or {}))
         got = sha256_of(Path(tmp))
         if got != entry.sha256:
-            raise ValueError(f"post-processor {entry.postprocess['name']}: hash of the made file: "
-                             f"expected {entry.sha256}, got {got}")
+            raise _Rejected(f"sha256 mismatch of what post-processor {entry.postprocess['name']} made "
+                            f"(expected {entry.sha256}, got {got}): rejected, nothing kept")
         os.replace(tmp, dest)
     finally:
         if os.path.exists(tmp):
@@ -291,3 +297,13 @@ def skipped_stages(absent) -> list[str]:
             if s not in seen:
                 seen.append(s)
     return seen
+
+
+def skip_message(root, absent, total: int) -> str:
+    """One message: how many registry files are absent under ``root`` and what is skipped."""
+    if not absent:
+        return f"[predyn] data: all {total} files of data/registry.yaml present in {root}"
+    stages = skipped_stages(absent)
+    return (f"[predyn] data: {len(absent)} of {total} files of data/registry.yaml absent in {root} "
+            f"(`python -m predyn.data fetch` gets them); skipped: " + ("; ".join(stages) or "nothing"))
+

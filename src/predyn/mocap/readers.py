@@ -595,9 +595,12 @@ def read_trc(path, axes=None, units=None, allow_empty_markers=False, span_range=
     rot = axes_matrix(axes, file=path)
     try:
         with open(path, encoding="utf-8", errors="replace") as fh:
-            lines = fh.read().splitlines()
+            whole = fh.read()
     except OSError as exc:
         raise InputError(path, "<file>", f"a readable file ({exc.strerror})") from exc
+    lines = whole.splitlines()
+    # the line a file cut short ends in (no line break after it): never padded as a gap
+    cut_line = len(lines) if lines and not whole.endswith(("\n", "\r")) else None
     if len(lines) < 5 or not lines[0].startswith("PathFileType"):
         raise InputError(path, "line 1", "a TRC header starting with 'PathFileType'", lines[0][:40] if lines else "empty")
     keys = lines[1].split()
@@ -637,9 +640,17 @@ def read_trc(path, axes=None, units=None, allow_empty_markers=False, span_range=
         while len(fields) > ncol and not fields[-1].strip():
             fields.pop()
         if len(fields) < ncol:
-            # writers may drop the empty fields of trailing gaps: pad (Frame# and Time must be there)
+            # writers may drop the empty fields of trailing gaps: pad (Frame# and Time must be
+            # there, and whole markers); a last line without its line break is a file cut
+            # short in the middle of a frame, not a gap
             if len(fields) < 2:
                 raise InputError(path, f"line {ln}", f"{ncol} tab-separated fields", len(fields))
+            if ln == cut_line:
+                raise InputError(path, f"line {ln}", f"a complete last frame of {ncol} fields (Frame#, Time, X Y Z of "
+                                 f"{n_markers} markers); the file ends in the middle of this line", f"{len(fields)} fields")
+            if (len(fields) - 2) % 3:
+                raise InputError(path, f"line {ln}", f"{ncol} tab-separated fields, or whole X Y Z triplets before trailing gaps",
+                                 f"{len(fields)} fields (a marker cut after {(len(fields) - 2) % 3} of its coordinates)")
             fields = fields + [""] * (ncol - len(fields))
         if len(fields) > ncol:
             raise InputError(path, f"line {ln}", f"{ncol} tab-separated fields (NumMarkers={n_markers})", len(fields))

@@ -110,6 +110,7 @@ def load_trial(spec, data_dir, project_dir, model=None, defaults=None, config_fi
         else:
             plates = read_forces(files["forces"], axes=f_axes, time_offset=fs.get("time_offset_s", 0.0),
                                  fmt=fs.get("format"))
+        _check_clocks(trial, plates, files["forces"], f"mocap.trials[{name}].forces")
         names = [p.name for p in plates]
         for k in (fs.get("plates") or {}):
             if k not in names:
@@ -120,6 +121,22 @@ def load_trial(spec, data_dir, project_dir, model=None, defaults=None, config_fi
         raise InputError(config_file, f"mocap.trials[{name}].subject", "mass_kg and height_m (or a static trial)", None)
     return LoadedTrial(name=name, task=spec["task"], trial=trial, markerset=ms, static=static, plates=plates,
                        subject=subject, settings=merged_settings(spec, defaults), spec=dict(spec))
+
+
+def _check_clocks(trial, plates, path, field):
+    """The force plates' clock spans the markers' (after forces.time_offset_s): start and
+    end within max(2 marker frames, 1 % of the trial). A force file whose clock runs
+    longer or shorter (a wrong rate, a missing offset) is an InputError naming it."""
+    if not plates or trial.time.size < 2:
+        return
+    m0, m1 = float(trial.time[0]), float(trial.time[-1])
+    tol = max(2.0 / trial.rate_hz, 0.01 * (m1 - m0))
+    for p in plates:
+        p0, p1 = float(p.time[0]), float(p.time[-1])
+        if abs(p0 - m0) > tol or abs(p1 - m1) > tol:
+            raise InputError(path, f"{field} (plate {p.name} time)",
+                             f"a clock spanning the markers' {m0:.4g}-{m1:.4g} s within {tol:.3g} s "
+                             "(check the force file's rate and forces.time_offset_s)", f"{p0:.4g}-{p1:.4g} s")
 
 
 # -- per-trial processing helpers (events, cycles, ground reactions) -------------------------
