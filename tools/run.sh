@@ -32,20 +32,24 @@ if [ -z "${PREDYN_DATA_MIRROR:-}" ] && [ -d ../shared/data ]; then
   PREDYN_DATA_MIRROR="$(cd ../shared/data && pwd)"
   export PREDYN_DATA_MIRROR
 fi
-data_dir="$(python -m predyn.data path)"
-python -m predyn.data fetch --quiet ||
-  echo "[predyn] data incomplete: the stages listed above are skipped; the rest runs" >&2
-export PREDYN_DATA_REPORTED=1 # the workflow does not list the skipped stages again
-# data_dir into the first --config (a later data_dir=... of the caller wins), or a new one
-args=() placed=0
-for a in ${rest[@]+"${rest[@]}"}; do
-  args+=("$a")
-  if [ "$placed" = 0 ] && { [ "$a" = "--config" ] || [ "$a" = "-C" ]; }; then
-    args+=("data_dir=$data_dir")
-    placed=1
-  fi
-done
-[ "$placed" = 1 ] || args+=(--config "data_dir=$data_dir")
+args=(${rest[@]+"${rest[@]}"})
+if data_dir="$(python -m predyn.data path 2>/dev/null)"; then
+  python -m predyn.data fetch --quiet ||
+    echo "[predyn] data incomplete: the stages listed above are skipped; the rest runs" >&2
+  export PREDYN_DATA_REPORTED=1 # the workflow does not list the skipped stages again
+  # data_dir into the first --config (a later data_dir=... of the caller wins), or a new one
+  args=() placed=0
+  for a in ${rest[@]+"${rest[@]}"}; do
+    args+=("$a")
+    if [ "$placed" = 0 ] && { [ "$a" = "--config" ] || [ "$a" = "-C" ]; }; then
+      args+=("data_dir=$data_dir")
+      placed=1
+    fi
+  done
+  [ "$placed" = 1 ] || args+=(--config "data_dir=$data_dir")
+else
+  echo "[predyn] data: predyn.data does not run here ($(command -v python)): no fetch, data_dir from the config" >&2
+fi
 if [ -n "$report" ]; then
   snakemake -j2 "${args[@]}"
   exec snakemake -j2 --report "$report" "${args[@]}"
