@@ -412,3 +412,48 @@ def test_force_clock_checked_when_a_trial_is_loaded(tmp_path):
     spec["forces"].pop("external_loads", None)
     err, msg = _error(load_trial, spec, data, REPO)
     assert err.file == str(bad) and "plate" in err.field and "a clock spanning the markers' 0-2.5 s" in msg
+
+
+# -- fatigue and strength tables ----------------------------------------------------------
+RR_HEADER = "functional_group,sex,F_per_s,R_per_s,r\n"
+
+
+@pytest.mark.parametrize("row, column, text", [
+    ("Knee (joint group),pooled,-0.00825,0.00076,14.85", "F_per_s", "a fatigue rate F > 0 (1/s)"),
+    ("Knee (joint group),pooled,0.00825,0.00076,0.5", "r", "a rest-recovery multiplier r >= 1"),
+    ("Knee (joint group),pooled,0.00825,0,14.85", "R_per_s", "a recovery rate R > 0 (1/s)"),
+])
+def test_rest_recovery_table_with_a_bad_rate(tmp_path, row, column, text):
+    from predyn.fatigue.fitting import rest_recovery_table
+
+    path = tmp_path / "3ccr.csv"
+    path.write_text(RR_HEADER + "Ankle (joint group),pooled,0.00828,0.00204,7.07\n" + row + "\n")
+    err, msg = _error(rest_recovery_table, path, {"ankle": "Ankle (joint group)", "knee": "Knee (joint group)"})
+    assert err.file == str(path) and err.field == f"line 3, column {column} (file lines from 1, header = line 1)"
+    assert f"{text} for Knee (joint group) (pooled)" in msg
+
+
+def test_fatigue_constants_with_a_negative_rate(tmp_path):
+    from predyn.fatigue.constants import load_constants
+
+    src = REPO / "config" / "fatigue" / "constants.yaml"
+    doc = yaml.safe_load(src.read_text())
+    k = next(i for i, r in enumerate(doc["three_compartment"]["rows"]) if r["parameter"] == "F" and r["value"] is not None)
+    doc["three_compartment"]["rows"][k]["value"] = -0.00825
+    path = _write(tmp_path, doc, "constants.yaml")
+    err, msg = _error(load_constants, path)
+    assert err.field == f"three_compartment.rows.{k}.value" and "a rate F > 0 (1/s)" in msg and "-0.00825" in msg
+
+
+def test_one_row_strength_table(tmp_path):
+    from predyn.strength.stage import read_inputs
+
+    cfg = yaml.safe_load((REPO / "config" / "config.yaml").read_text())["strength"]
+    src = REPO / cfg["dynamometer_tables"][0]["path"]
+    lines = src.read_text().splitlines()
+    header = next(i for i, ln in enumerate(lines) if ln.startswith("joint,"))
+    path = tmp_path / "one_row.csv"
+    path.write_text("\n".join(lines[: header + 2]) + "\n")
+    err, msg = _error(read_inputs, cfg, REPO / cfg["anderson2007"]["table"], [path])
+    assert err.file == str(path) and err.field == f"rows of knee extension male 18-25 (file lines {header + 2})"
+    assert "at least 9 points per surface" in msg and "got '1 row, " in msg

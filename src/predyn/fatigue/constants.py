@@ -111,6 +111,9 @@ def load_constants(path):
                 raise InputError(path, f"three_compartment.rows.{i}.value", "rest multiplier r: a number > 0 or null",
                                  r)
         elif par in ("F", "R") and row["value"] is not None:
+            if not (_is_number(row["value"]) and row["value"] > 0):
+                raise InputError(path, f"three_compartment.rows.{i}.value", f"a rate {par} > 0 (1/s) for {row['joint_region']}",
+                                 row["value"])
             values.setdefault(row["joint_region"], {})[par] = row
     if field_L is None:
         raise InputError(path, "three_compartment.rows", "a row with parameter 'L ...' (controller gain)")

@@ -193,6 +193,15 @@ def rest_recovery_table(path, groups, sex="pooled"):
         row = rows.iloc[0]
         if not np.isfinite(row["r"]):
             continue
+        # F, R rates of the three-compartment model (> 0, 1/s); r multiplies R at rest,
+        # so r >= 1 (3CC-r: recovery at rest at least as fast as under load)
+        i = int(df.index.get_loc(rows.index[0]))
+        for col, ok, what in (("F_per_s", lambda v: v > 0, "a fatigue rate F > 0 (1/s)"),
+                              ("R_per_s", lambda v: v > 0, "a recovery rate R > 0 (1/s)"),
+                              ("r", lambda v: v >= 1, "a rest-recovery multiplier r >= 1")):
+            v = float(row[col])
+            if not (np.isfinite(v) and ok(v)):
+                raise InputError(path, line_field(i, col), f"{what} for {group} ({sex})", v)
         out[region] = {"r": float(row["r"]), "F": float(row["F_per_s"]), "R": float(row["R_per_s"]), "group": group}
     return out
 

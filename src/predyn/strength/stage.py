@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from predyn.errors import InputError
 from predyn.strength import anderson2007, fitting, percentiles, tables
 from predyn.strength.logistic import PARAMETER_NAMES
 
@@ -99,12 +100,23 @@ def anderson_surfaces(table, cfg):
     return out
 
 
+# the fitted surfaces' largest parameter count is 8 (predyn.strength.fitting.fit_logistic):
+# a surface needs more points than that
+MIN_SURFACE_POINTS = 9
+
+
 def table_surfaces(name, path, df, cfg):
     """SurfaceData for each joint/direction/sex/age_group group of a read dynamometer table."""
     ranges = joint_ranges(cfg)
     out = []
     for (joint, direction, sex, age), grp in df.groupby(tables.GROUP, sort=False):
         pts = tables.book_eccentric(grp, cfg.get("eccentric_factor", 1.2), file=path)
+        if len(pts) < MIN_SURFACE_POINTS:
+            lines = ", ".join(str(v) for v in grp["line"].tolist()[:5]) if "line" in grp else "?"
+            raise InputError(path, f"rows of {joint} {direction} {sex} {age} (file lines {lines})",
+                             f"at least {MIN_SURFACE_POINTS} points per surface (more than the logistic surface's "
+                             f"{MIN_SURFACE_POINTS - 1} parameters; eccentric points from the isometric rows included)",
+                             f"{len(grp)} row{'s' if len(grp) != 1 else ''}, {len(pts)} point{'s' if len(pts) != 1 else ''}")
         cv, cv_src = percentiles.resolve_cv(joint, cfg.get("cv", {}))
         out.append(SurfaceData(name, joint, direction, sex, age, pts, ranges[joint], cv, cv_src))
     return out
@@ -260,4 +272,6 @@ def read_inputs(cfg, anderson_path, table_paths=None):
         (e["name"], str(p), tables.read_dynamometer_table(p, e["angle_unit"], ranges))
         for e, p in zip(entries, paths)
     ]
+    for name, p, df in read:
+        table_surfaces(name, p, df, cfg)  # enough points for every surface, else InputError
     return anderson, read
