@@ -1,8 +1,9 @@
 # Studies of the lifting task (issue 11 sec. 2 and 4; predyn.tasks.lifting_study). Opt in,
 # over the default config:
 #   tools/run.sh --configfile config/studies_lifting.yaml
-# (or one of them, the target first: --configfile takes several files:
-#   tools/run.sh results/fatigue/repeated/every_30s.parquet --configfile config/studies_lifting.yaml)
+# (or one of them; tools/run.sh takes the target before or after --configfile:
+#   tools/run.sh --configfile config/studies_lifting.yaml results/fatigue/repeated/every_30s.parquet;
+#   plain snakemake reads every word after --configfile as a config file: give the target first)
 # Outputs:
 #   results/studies/_aggregate/lifting_pareto/pareto.parquet (+ pareto.png)
 #   results/studies/_aggregate/lifting_mass_strength/mass_strength.parquet (+ mass_strength.png)
