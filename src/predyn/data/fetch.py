@@ -27,7 +27,10 @@ from urllib.parse import quote
 
 import yaml
 
-REPO_ROOT = Path(__file__).resolve().parents[3]
+# the repository (an editable install: src/predyn/data/ -> the root), else the working
+# directory (the workflow runs from the project root)
+_ROOT = Path(__file__).resolve().parents[3]
+REPO_ROOT = _ROOT if (_ROOT / "data" / "registry.yaml").is_file() else Path.cwd()
 REGISTRY = REPO_ROOT / "data" / "registry.yaml"
 ENV_DIR = "PREDYN_DATA_DIR"
 ENV_MIRROR = "PREDYN_DATA_MIRROR"
