@@ -64,6 +64,10 @@ VARIANTS = {
     "default": lambda d: d,
     "cp12": _cp(12),
     "no_passive": lambda d: (d.pop("passive_moments", None), d)[1],
+    # the effort on each joint's moment vector (anatomical axes) instead of on the Euler
+    # DOFs' generalized torques
+    "moment_effort": lambda d: {**d, "terms": [dict(t, type="joint_moments") if t["type"] == "joint_torques" and t.get("mode") == "cost"
+                                               else t for t in d["terms"]]},
     "free_moment": lambda d: _terms(d, add=[{"type": "free_moment", "mode": "path", "max_ratio_m": 0.01}]),
     # a diagnosis, not a model: the pelvis held to the normal range; the effort by DOF then
     # shows what the large rotation saves
@@ -75,6 +79,11 @@ VARIANTS = {
     "hip_isotropic": _limits({"hip_adduction_*": 216.0, "hip_rotation_*": 216.0}),
     "hip_isotropic_150": _limits({"hip_flexion_*": 150.0, "hip_adduction_*": 150.0, "hip_rotation_*": 150.0}),
     "passive": lambda d: {**d, "passive_moments": {"table": "config/passive/anderson1999.yaml"}},
+    # the effort on each joint's moment vector (anatomical axes) instead of on the Euler
+    # DOFs' generalized torques
+    "moment_effort": lambda d: {**d, "terms": [dict(t, type="joint_moments") if t["type"] == "joint_torques" and t.get("mode") == "cost"
+                                               else t for t in d["terms"]]},
+    "free_moment": lambda d: _terms(d, add=[{"type": "free_moment", "mode": "path", "max_ratio_m": 0.01}]),
     "trunk_rotation_60": _limits({"spine*_rotation": 60.0}),
     "leg_gap": lambda d: _terms(d, add=[{"type": "point_distance", "mode": "path", "pairs": [
         {"a": "heel_r", "b": "heel_l", "min_m": 0.09}, {"a": "toe_r", "b": "toe_l", "min_m": 0.10},
@@ -98,20 +107,19 @@ def run_variant(name, fn, case, data_dir):
     zmp = zmp_checks(ev)
     curves = stride_curves(profiles_table(setup, ev), grf_table(ev), None, setup.body.mass, asis_psis_tilt_deg=ASIS_PSIS_TILT_DEG)
     cmp = compare_to_schwartz(curves, Path(data_dir) / "normative" / "schwartz2008")
-    # effort share per DOF: integral of (tau / limit)^2 over the step, on the output grid
-    lim = np.asarray(ev["p"])[setup.body.params.slice("torque_limit")] if "torque_limit" in setup.body.params else None
-    if lim is not None:
+    # effort share per DOF: integral of (tau_active / limit)^2 over the step, on the output grid
+    effort = {}
+    if "torque_limit" in setup.body.params:
+        lim = np.asarray(ev["p"])[setup.body.params.slice("torque_limit")]
         act = setup.body.actuated
-        tau = ev.get("tau_active", ev["tau"])[act]
-        e = np.trapezoid((tau / lim[:, None]) ** 2, ev["t"], axis=1)
+        e = np.trapezoid((ev["tau_active"][act] / lim[:, None]) ** 2, ev["t"], axis=1)
         names = [setup.model.dof_names[i] for i in act]
-        top = np.argsort(e)[::-1][:8]
         effort = {f"effort:{names[i]}": float(e[i]) for i in range(len(names))}
+        top = np.argsort(e)[::-1][:8]
         print(f"[ablate] {name}: effort by DOF (share): " + ", ".join(f"{names[i]} {e[i] / e.sum():.2f}" for i in top), flush=True)
-    print(f"[ablate] {name}: pelvis_rotation range (deg) {np.rad2deg(ev['q'][setup.model.dof_names.index('pelvis_rotation')].min()):.1f}.."
-          f"{np.rad2deg(ev['q'][setup.model.dof_names.index('pelvis_rotation')].max()):.1f}", flush=True)
-    else:
-        effort = {}
+    iq = setup.model.dof_names.index("pelvis_rotation")
+    print(f"[ablate] {name}: pelvis_rotation range (deg) {np.rad2deg(ev['q'][iq].min()):.1f}..{np.rad2deg(ev['q'][iq].max()):.1f}",
+          flush=True)
     row = {"variant": name, "case": case, "status": opt["status"], "objective": opt["objective"],
            "feasible_iterations": stages["feasible"]["iterations"], "optimal_iterations": opt["iterations"], "wall_s": wall,
            "zmp_inside_share": zmp["zmp_inside_share"], "min_zmp_margin_m": zmp["min_zmp_margin_m"], **effort}

@@ -62,3 +62,44 @@ def test_catalogue_entries_and_a_point_not_on_the_model():
     ctx = TermContext(model=model, body=None, params=None, task={}, path="walking.yaml", actuated_names=[])
     with pytest.raises(InputError, match=r"walking\.yaml.*pairs\.0\.b.*heal_l"):
         PointDistance.from_spec({"type": "point_distance", "pairs": [{"a": "heel_r", "b": "heal_l", "min_m": 0.09}]}, ctx)
+
+
+def _rz(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+
+
+def _rx(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def test_joint_moments_recover_the_moment_vector_whatever_the_gimbal():
+    """A joint of three Euler DOFs (z, then x, then y axes) carrying a known moment M: its
+    generalized torques tau = A^T M depend on the posture, the term's rows must not (they
+    are M on the neutral axes), and sum(tau^2) != |M|^2 once the gimbal is skewed."""
+    from predyn.predict.gait_terms import JointMoments
+
+    M = np.array([10.0, -20.0, 5.0])
+    term = JointMoments(groups=(((0, 1, 2), -1, np.eye(3)[:, [2, 0, 1]]),))
+    for q1, q2 in ((0.0, 0.0), (0.4, 0.6), (-0.8, -0.5)):
+        A = np.column_stack([[0, 0, 1.0], _rz(q1) @ [1.0, 0, 0], _rz(q1) @ _rx(q2) @ [0, 1.0, 0]])
+        tau = A.T @ M
+        node = SimpleNamespace(tau_active=ca.DM(tau), axes=(ca.DM(A), None), rotation=lambda f: ca.DM.eye(3),
+                               body=SimpleNamespace(actuated=[0, 1, 2]))
+        rows = np.asarray(ca.DM(term.value([node]))).ravel()
+        np.testing.assert_allclose(rows, M[[2, 0, 1]], rtol=1e-10, atol=1e-10)
+        if q2 != 0.0:
+            assert abs(np.sum(tau**2) - M @ M) > 0.02 * (M @ M)
+
+
+def test_ball_joint_groups_of_the_whole_body_model():
+    from predyn.dynamics import make_dynamics
+    from predyn.predict.gait_terms import ball_joint_groups
+
+    model = load_model(REPO / "config" / "models" / "wholebody.yaml")
+    groups = {tuple(model.dof_names[i] for i in g): model.dof_names[p] for g, p, _ in
+              ball_joint_groups(model, make_dynamics(model, []), list(range(6, model.ndof)))}
+    assert groups[("hip_flexion_r", "hip_adduction_r", "hip_rotation_r")] == "pelvis_rotation"
+    assert groups[("ankle_dorsiflexion_l", "ankle_inversion_l")] == "knee_flexion_l"
+    assert ("knee_flexion_r",) not in groups and not any("knee_flexion_r" in g for g in groups)

@@ -9,9 +9,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from predyn.predict.terms import Term, _common
+from predyn.predict.terms import JointTorques, Term, _common
 
-__all__ = ["FreeMoment", "PointDistance", "GAIT_TERMS"]
+__all__ = ["FreeMoment", "PointDistance", "JointMoments", "ball_joint_groups", "GAIT_TERMS"]
 
 
 @dataclass
@@ -88,4 +88,71 @@ class PointDistance(Term):
         return [f"{a}-{b}" for a, b, _ in self.pairs][:n]
 
 
-GAIT_TERMS = (FreeMoment, PointDistance)
+def ball_joint_groups(model, dyn, actuated, tol=1e-9):
+    """Groups of actuated revolute DOFs that form one anatomical joint: a chain of DOFs,
+    each the child of the one before, whose axes pass through one point at the neutral
+    posture (hip 3, ankle 2, shoulder 3, ...). Returns [(dof indices, parent frame index,
+    (3, k) neutral axes in the parent frame)] for the groups of two or more."""
+    q0 = np.asarray(model.neutral, float)
+    axes, origins = (np.asarray(a, float) for a in dyn.joint_axes(q0))
+    rot = np.asarray(dyn.frames(q0)[1], float)
+    act = set(actuated)
+    groups, cur = [], []
+    for i, j in enumerate(model.joints):
+        ok = i in act and j.revolute
+        if ok and cur and j.parent == cur[-1] and np.linalg.norm(origins[:, i] - origins[:, cur[0]]) < tol:
+            cur.append(i)
+            continue
+        if len(cur) >= 2:
+            groups.append(cur)
+        cur = [i] if ok else []
+    if len(cur) >= 2:
+        groups.append(cur)
+    out = []
+    for g in groups:
+        parent = model.joints[g[0]].parent
+        R0 = rot[:, parent].reshape(3, 3, order="F") if parent >= 0 else np.eye(3)
+        out.append((tuple(g), parent, R0.T @ axes[:, g]))
+    return out
+
+
+@dataclass
+class JointMoments(JointTorques):
+    """Active joint torques with each multi-DOF joint's torques replaced by its moment
+    vector on the joint's anatomical axes: the moment M that the joint's generalized
+    torques tau_g = A^T M (A: its current global DOF axes, (3, k)) come from, M = A (A^T
+    A)^-1 tau_g, expressed on its DOF axes at the neutral posture carried by the proximal
+    segment (rows = B^T M; equal to tau_g at the neutral posture). Why: the sum of squared
+    generalized torques of Euler-angle DOFs is tau_g^T tau_g = M^T A A^T M, which falls
+    below |M|^2 wherever the Euler axes are skewed (A^T A != I away from neutral), so an
+    effort on generalized torques rewards postures that skew the gimbal; on anatomical axes
+    the cost of a moment does not depend on the joint's posture. N m; cost mode (the
+    torque limits stay on the generalized torques, `joint_torques` path)."""
+
+    kind = "joint_moments"
+    modes = ("cost",)
+    groups: tuple = ()
+
+    @classmethod
+    def from_spec(cls, spec, ctx):
+        base = JointTorques.from_spec({**spec, "type": "joint_torques"}, ctx)
+        groups = tuple(ball_joint_groups(ctx.model, ctx.body.dyn, ctx.body.actuated))
+        return cls(**{f.name: getattr(base, f.name) for f in base.__dataclass_fields__.values() if f.init}, groups=groups)
+
+    def value(self, nodes):
+        d = nodes[0]
+        tau = d.tau_active
+        axes, _ = d.axes
+        rows = [tau[i] for i in range(tau.numel())]
+        for idx, parent, b0 in self.groups:
+            A = axes[:, list(idx)]
+            t = ca.vertcat(*[tau[i] for i in idx])
+            M = A @ ca.solve(A.T @ A, t)
+            R = d.rotation(parent) if parent >= 0 else ca.DM.eye(3)
+            r = (R @ ca.DM(b0)).T @ M
+            for k, i in enumerate(idx):
+                rows[i] = r[k]
+        return ca.vertcat(*[rows[i] for i in d.body.actuated])
+
+
+GAIT_TERMS = (FreeMoment, PointDistance, JointMoments)
