@@ -444,6 +444,26 @@ validate:
       determinants: [hip_flexion_r, knee_flexion_r, ankle_dorsiflexion_r, pelvic_tilt, pelvic_rotation]
       metrics: [band_share, r2_keyframes, r2_pearson_keyframes, rms_vs_mean, correlation_vs_mean]
 
+identify:
+  # Cost-weight identification (rule identify, predyn.identify; schema
+  # src/predyn/schemas/identify.schema.yaml): bilevel inverse optimal control, Nelder-Mead
+  # over the log-ratios of the weights. The default run identifies the two-link lift's
+  # (book 4.8) time and effort weights from an oracle: the lift predicted with the book's
+  # u = 0.01 (J = 0.99 T + 0.01 int tau^2 dt) treated as measured, recovered from equal
+  # weights; tested on the same lift with a 20 N hand load (never fitted). About 10 s.
+  # Whole-body identifications are opt in: config/identify_walking.yaml, identify_lifting.yaml.
+  - name: arm2_oracle
+    description: "two-link lift (arm2_lift.yaml, case lift): min time + effort, the book's u = 0.01 as the oracle"
+    task: config/tasks/arm2_lift.yaml
+    case: lift
+    terms: [mintime, effort]
+    default: {mintime: 0.5, effort: 0.5}
+    start: {mintime: 0.5, effort: 0.5}
+    train:
+      - {name: oracle_10N, oracle: {weights: {mintime: 0.99, effort: 0.01}}}
+    test:
+      - {name: oracle_20N, oracle: {weights: {mintime: 0.99, effort: 0.01}, params: {"load:hand_load": [0.0, -20.0, 0.0]}}}
+
 posture:
   # Posture prediction (issue 10; workflow/rules/posture.smk, schema workflow/schemas/posture.schema.yaml):
   # every case of each task file -> results/posture/<task>/<case>/

@@ -15,6 +15,10 @@ properties:
   validate: {type: object}
   studies: {type: object}
   posture: {type: object}
+  identify:
+    description: "cost-weight identifications (rule identify; each entry checked against src/predyn/schemas/identify.schema.yaml)"
+    type: array
+    items: {type: object, required: [name, task, case, terms, train]}
   wholebody_studies:
     description: "cause-and-effect studies of whole-body tasks (opt in: config/studies_walking.yaml)"
     type: array

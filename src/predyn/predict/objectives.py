@@ -117,6 +117,37 @@ class TimeEnergy(Objective):
         return (1.0 - self.u) * tr.T + self.u * effort
 
 
+@dataclass
+class ParameterWeighted(Objective):
+    """w * J_inner with w the NLP parameter `cost_weight:<name>` (default `default`): the
+    weight of one term of a weighted sum changes without a rebuild (an identification's
+    inner solves, a study over weights). The Problem's own weight of this entry is 1."""
+
+    inner: Objective = None
+    term_name: str = ""
+    default: float = 1.0
+
+    @property
+    def name(self):
+        return self.term_name or self.inner.name
+
+    @property
+    def unit(self):
+        return self.inner.unit
+
+    def weight_parameter(self, tr):
+        return tr.add_parameter(f"cost_weight:{self.name}", (1, 1), float(self.default))
+
+    def expression(self, tr):
+        return self.weight_parameter(tr) * self.inner.expression(tr)
+
+    def constraints(self, tr):
+        return self.inner.constraints(tr)
+
+    def warm_start(self, tr, values):
+        self.inner.warm_start(tr, values)
+
+
 OBJECTIVES = {
     "constant": Constant,
     "effort": DynamicEffort,

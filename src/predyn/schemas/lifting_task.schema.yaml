@@ -94,6 +94,7 @@ properties:
   terms: {type: array, items: {$ref: "#/$defs/term"}, minItems: 1}
   initial: {$ref: "#/$defs/initial"}
   normalise_objectives: {type: boolean, description: "each cost term divided by its value at the feasible solution (default false)"}
+  weights_from: {type: string, description: "a weights table of rule identify (results/identify/<task>/<name>/weights.parquet, relative to the project root): its weights set on the cost terms it names (a term's name, else its type)"}
   ipopt: {type: object, description: "IPOPT options of both stages (without the ipopt. prefix)"}
   ipopt_feasible: {type: object}
   ipopt_optimal: {type: object}
@@ -126,3 +127,4 @@ properties:
         normalise_objectives: {type: boolean}
         term_options: {type: object, additionalProperties: {type: object}, description: "term type or name -> fields set over the task's terms"}
         weights: {type: object, additionalProperties: {type: number, minimum: 0}, description: "cost term name -> weight (over the terms' own)"}
+        weights_from: {type: string, description: "a weights table of rule identify (results/identify/<task>/<name>/weights.parquet, relative to the project root): its weights set on the cost terms it names (a term's name, else its type)"}

@@ -117,6 +117,7 @@ properties:
       stature_m: {type: number, exclusiveMinimum: 0}
       mass_kg: {type: number, exclusiveMinimum: 0}
   passive_moments: {$ref: "#/$defs/passive_moments"}
+  weights_from: {type: string, description: "a weights table of rule identify (results/identify/<task>/<name>/weights.parquet, relative to the project root): its weights set on the cost terms it names (a term's name, else its type)"}
   transcription: {$ref: "#/$defs/transcription"}
   loads: {type: array, items: {$ref: "#/$defs/load"}}
   terms: {type: array, items: {$ref: "#/$defs/term"}, minItems: 1}
@@ -151,3 +152,4 @@ properties:
         frozen_as_bounds: {type: boolean}
         passive_moments: {$ref: "#/$defs/passive_moments"}
         body: {$ref: "#/$defs/body"}
+        weights_from: {type: string, description: "a weights table of rule identify (results/identify/<task>/<name>/weights.parquet, relative to the project root): its weights set on the cost terms it names (a term's name, else its type)"}

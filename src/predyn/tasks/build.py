@@ -56,7 +56,10 @@ def _resolve(value, truth, t, rows, what, scale):
     return np.asarray(value, float) * scale[rows]
 
 
-def _terms(case, torque_limits, path):
+def _terms(case, torque_limits, path, weight_parameters=False):
+    """(weight, Objective) per term of the case; with weight_parameters, each term's weight
+    is the NLP parameter `cost_weight:<type>` (default the file's weight; O.ParameterWeighted)
+    and a type listed twice is an error (its parameter would be ambiguous)."""
     out = []
     for t in case["terms"]:
         w = float(t.get("weight", 1.0))
@@ -71,13 +74,20 @@ def _terms(case, torque_limits, path):
             out.append((w, O.TimeEnergy(u=float(t.get("u", 0.01)))))
         else:
             out.append((w, O.OBJECTIVES[kind]()))
+    if weight_parameters:
+        kinds = [t["type"] for t in case["terms"]]
+        dup = sorted({k for k in kinds if kinds.count(k) > 1})
+        if dup:
+            raise InputError(path, f"cases.{case['name']}.terms", "each term type once when weights are NLP parameters", dup)
+        out = [(1.0, O.ParameterWeighted(inner=o, term_name=kind, default=w)) for (w, o), kind in zip(out, kinds)]
     return out
 
 
-def build_case(task, case_name, root=".", progress=None, overrides=None):
+def build_case(task, case_name, root=".", progress=None, overrides=None, weight_parameters=False):
     """Build the Problem of one case. task: a TaskSpec or a task file path; root: project
     directory the model path is relative to; overrides: dict merged over the case (e.g.
-    {"transcription": {...}} for a convergence study)."""
+    {"transcription": {...}} for a convergence study); weight_parameters: each term's weight
+    an NLP parameter `cost_weight:<type>` (predyn.identify's inner solves)."""
     spec = task if hasattr(task, "cases") else load_task(task, root=root)
     case = dict(spec.case(case_name))
     for k, v in (overrides or {}).items():
@@ -128,7 +138,7 @@ def build_case(task, case_name, root=".", progress=None, overrides=None):
                                         tolerance=float(c.get("tolerance", 0.0)), velocity=bool(c.get("velocity", False))))
     if torque_limits is not None:
         cons.append(C.TorqueLimits(magnitude=tuple(torque_limits)))
-    problem = Problem(tr, _terms(case, torque_limits, spec.path), cons, expand=trc.get("expand", True), progress=progress)
+    problem = Problem(tr, _terms(case, torque_limits, spec.path, weight_parameters), cons, expand=trc.get("expand", True), progress=progress)
     setup = CaseSetup(spec, case, model, problem, tr, truth, nominal, torque_limits, q_start, q_end, scale)
     set_initial_guess(setup, case.get("initial", {}))
     return setup

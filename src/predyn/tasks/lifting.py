@@ -30,7 +30,7 @@ from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, _merge, case_
                                     assemble_groups, control_point_bounds)
 
 CASE_KEYS = ("freeze", "body", "box", "feet", "duration_s", "transcription", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal",
-             "normalise_objectives", "weights", "term_options")
+             "normalise_objectives", "weights", "term_options", "weights_from")
 
 
 def load_lifting_task(path):
@@ -185,7 +185,12 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
     if set(options) - known:
         raise InputError(path, f"cases.{case['name']}.term_options", f"term types or names of the task ({sorted(k for k in known if k)})",
                          sorted(set(options) - known))
-    for k, spec in enumerate(case["terms"]):
+    from predyn.identify.weights import apply_weights_from
+
+    if case.get("weights_from") and weights:
+        raise InputError(path, f"cases.{case['name']}.weights_from", "either weights or weights_from, not both", sorted(weights))
+    # weights_from: an identified weights table sets the weights of the cost terms it names
+    for k, spec in enumerate(apply_weights_from(case, path, root)):
         spec = dict(spec)
         for key in (spec["type"], spec.get("name")):
             spec.update(options.get(key, {}))

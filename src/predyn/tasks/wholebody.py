@@ -54,7 +54,7 @@ def _merge(base, over):
 
 
 WALKING_CASE_KEYS = ("gait", "transcription", "loads", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal", "dynamics",
-                     "frozen_as_bounds", "body", "passive_moments")
+                     "frozen_as_bounds", "body", "passive_moments", "weights_from")
 
 
 def case_model(task, case, root):
@@ -553,7 +553,10 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     ctx_task = {"mirror": mirror, "polygon_order": polygon_order, "targets": targets}
     ctx = TermContext(model, body, params, ctx_task, str(path), actuated_names, tl)
     terms = []
-    for k, spec in enumerate(case["terms"]):
+    from predyn.identify.weights import apply_weights_from
+
+    # weights_from: an identified weights table sets the weights of the cost terms it names
+    for k, spec in enumerate(apply_weights_from(case, path, root)):
         spec = dict(spec)
         if spec["type"] == "point_position" and spec.get("targets") == "step_start":
             spec["targets"] = {p: v.tolist() for p, v in targets.items()}

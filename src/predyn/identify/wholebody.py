@@ -1,0 +1,137 @@
+"""The whole-body engine's predictor: one walking case (predyn.tasks.wholebody) or lifting
+case (predyn.tasks.lifting), built once, its candidate cost terms' weights the NLP
+parameters `cost_weight:<name>` (predyn.tasks.wholebody.name_cost_terms). Cost terms not
+among the candidates keep their file weight; terms listed in `add_terms` (cost terms the
+case does not have, e.g. zmp_support as a cost) are appended to the case's terms.
+
+Each term is divided by its value at the feasible solution (`cost_scale:<name>`, book
+eq. 8.19), computed once so that the weights mean the same in every evaluation. Each
+solve (predyn.tasks.wholebody_run.solve_stages) is warm started from the previous
+solution; a warm start that meets every constraint skips the feasibility stage.
+
+Curves (deg) on 0..100 %: walking, the left side's stride of
+predyn.validate.walking.stride_curves (the step and its mirror; time-normalised);
+lifting, the six determinants of predyn.validate.lifting over % lift height.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from predyn.identify.metrics import grid, resample
+
+WALKING_DETERMINANTS = ("hip_flexion_l", "knee_flexion_l", "ankle_dorsiflexion_l", "hip_adduction_l", "pelvic_tilt",
+                        "pelvic_obliquity", "pelvic_rotation")
+LIFTING_DETERMINANTS = ("hip_flexion", "knee_flexion", "ankle_dorsiflexion", "trunk_flexion", "shoulder_flexion",
+                        "elbow_flexion")
+
+
+def task_kind(task_file):
+    """'walking' (kind: wholebody), 'lifting' (kind: lifting) or 'small' (a task.schema file)."""
+    from predyn.schemas import read_yaml
+
+    kind = (read_yaml(task_file) or {}).get("kind")
+    return {"wholebody": "walking", "lifting": "lifting"}.get(kind, "small")
+
+
+class WholeBodyPredictor:
+    def __init__(self, task_file, case, terms, add_terms=(), root=".", data_dir=None, n_points=101, progress=None,
+                 side="mean", rest_tol_m=0.002):
+        from predyn.errors import InputError
+
+        self.progress = progress or (lambda m: None)
+        self.engine = task_kind(task_file)
+        if self.engine == "walking":
+            from predyn.tasks.wholebody import build_wholebody_case as build
+            from predyn.tasks.wholebody import load_wholebody_task as load
+        else:
+            from predyn.tasks.lifting import build_lifting_case as build
+            from predyn.tasks.lifting import load_lifting_task as load
+        self.task_obj = load(task_file)
+        base = self.task_obj.case(case)
+        extra = [{**dict(t), "mode": "cost"} for t in add_terms]
+        overrides = {"terms": list(base["terms"]) + extra} if extra else {}
+        self.progress(f"building {self.task_obj.name}/{case}")
+        self.setup = build(self.task_obj, case, root=root, progress=None, overrides=overrides, data_dir=data_dir)
+        self.build_s = self.setup.build_s
+        cost = {t.name: t for t in self.setup.terms if t.mode == "cost"}
+        self.names = [t if isinstance(t, str) else t["name"] for t in terms]
+        missing = [n for n in self.names if n not in cost]
+        if missing:
+            raise InputError(task_file, f"cases.{case}.terms", f"candidate cost terms among the case's ({sorted(cost)})", missing)
+        self.file_weights = {n: float(cost[n].weight) for n in self.names}
+        self.n_points, self.side, self.rest_tol_m = int(n_points), side, float(rest_tol_m)
+        self.determinants = list(WALKING_DETERMINANTS if self.engine == "walking" else LIFTING_DETERMINANTS)
+        self._scales, self._last = None, None
+        self.n_solves = 0
+
+    @property
+    def task(self):
+        return self.task_obj.name
+
+    @property
+    def pct(self):
+        return grid(self.n_points)
+
+    def default_weights(self):
+        s = sum(self.file_weights.values())
+        if s <= 0:
+            return {k: 1.0 / len(self.file_weights) for k in self.file_weights}
+        return {k: v / s for k, v in self.file_weights.items()}
+
+    def reset(self):
+        self._last = None
+
+    def _normalisation(self, params):
+        """cost_scale:<name> of every cost term at the feasible solution (once)."""
+        from predyn.tasks.wholebody import map_named, named_trajectory
+        from predyn.tasks.wholebody_run import cost_scales, stage_options
+
+        if self._scales is None:
+            s, nlp = self.setup, self.setup.nlp
+            x0 = s.layout.pack(s.initial_guess())
+            feas = nlp.solve(x0, s.params.pack({**params, "objective_weight": 0.0}), "feasible", stage_options(s, "feasible"))
+            self.n_solves += 1
+            if not feas["success"] and feas["max_violation"] >= 1e-8:
+                raise RuntimeError(f"{self.task_obj.path} case {s.name}: the feasibility stage failed ({feas['status']})")
+            named = named_trajectory(s, feas["x"])
+            self._scales = cost_scales(s, map_named(s, named), params)
+            self._last = named
+            self.progress("normalisation at the feasible solution: " + ", ".join(f"{k} {v:.4g}" for k, v in self._scales.items()))
+        return self._scales
+
+    def predict(self, weights, params=None):
+        from predyn.tasks.wholebody import named_trajectory
+        from predyn.tasks.wholebody_run import evaluate_grid, solve_stages
+
+        params = dict(params or {})
+        p = {**params, **self._normalisation(params), **{f"cost_weight:{n}": float(weights[n]) for n in self.names}}
+        out = dict(solve_stages(self.setup, p, progress=None, start=self._last))
+        self.n_solves += 1 + int(out["feasible"]["iterations"] > 0)
+        opt = out["optimal"]
+        use = opt if opt["success"] else out["feasible"]
+        if opt["success"]:
+            self._last = named_trajectory(self.setup, opt["x"])
+        ev = evaluate_grid(self.setup, use["x"], use["p"], int(self.task_obj.data.get("output", {}).get("profile_points", 101)))
+        solve_s = float(out["feasible"]["solve_s"]) + float(opt["solve_s"])
+        return self.curves(ev), {"success": bool(opt["success"]), "status": str(opt["status"]), "solve_s": solve_s}
+
+    def curves(self, ev):
+        from predyn.tasks.wholebody_run import grf_table, profiles_table
+
+        s = self.setup
+        prof = profiles_table(s, ev)
+        if self.engine == "walking":
+            from predyn.validate.determinants import pelvis_asis_psis_tilt
+            from predyn.validate.walking import stride_curves
+
+            c = stride_curves(prof, grf_table(ev), None, s.body.mass, asis_psis_tilt_deg=pelvis_asis_psis_tilt(s.model),
+                              mirror=int(s.gait.get("steps", 1)) == 1)
+            return {d: resample(g["pct"], g["value"], self.n_points) for d, g in c.groupby("quantity") if d in self.determinants}
+        from predyn.validate.lifting import lift_curves, predicted_series, six_determinants
+
+        box = s.extra_tables(ev)["box"][0]
+        t, dets = predicted_series(prof, s.model)
+        _, c = lift_curves(t, six_determinants(dets, self.side), box["time"], box["y"], self.n_points, self.rest_tol_m,
+                           where="predicted box")
+        return {d: np.asarray(v, float) for d, v in c.items()}

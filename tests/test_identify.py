@@ -1,0 +1,198 @@
+"""Cost-weight identification (predyn.identify; issue 17 sec. 3).
+
+The oracle: the two-link lift of book 4.8 (config/tasks/arm2_lift.yaml, case lift) with its
+objective split into its two criteria, J = w_T T + w_E int sum tau^2 dt, predicted at the
+book's u = 0.01 (w = 0.99, 0.01) and treated as measured, must give those weights back from
+equal weights (relative error <= 5 %); the test condition (a 20 N hand load, never fitted)
+must then be predicted as well.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from predyn.errors import InputError
+from predyn.identify import bilevel, metrics, spec, stage
+from predyn.identify import weights as W
+from predyn.io import read_table, write_table
+
+REPO = Path(__file__).resolve().parents[1]
+TRUE = {"mintime": 0.99, "effort": 0.01}
+
+
+def oracle_entry():
+    """The default config's oracle identification (config/config.yaml, identify)."""
+    import yaml
+
+    cfg = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    (entry,) = [e for e in cfg["identify"] if e["name"] == "arm2_oracle"]
+    return entry
+
+
+@pytest.fixture(scope="module")
+def oracle_result():
+    entry = oracle_entry()
+    assert entry["train"][0]["oracle"]["weights"] == TRUE
+    assert entry["start"] != TRUE  # a different start
+    return stage.run(entry, root=REPO)
+
+
+def test_oracle_gives_the_known_weights_back(oracle_result):
+    got = oracle_result["summary"]["weights"]
+    for k, v in TRUE.items():
+        assert abs(got[k] - v) / v <= 0.05, (k, got[k], v)
+    # much tighter in fact: the loss has an exact zero at the true weights
+    assert abs(got["effort"] - 0.01) / 0.01 < 1e-3
+    s = oracle_result["summary"]
+    assert s["loss_identified"] < 1e-2 < 10.0 < s["loss_default"]  # deg
+    assert s["test_error_identified"] < 1e-2 < 1.0 < s["test_error_default"]  # the held-out load
+    assert s["wall_s"] < 60.0
+
+
+def test_oracle_tables(oracle_result, tmp_path):
+    w, _ = oracle_result["weights"]
+    assert list(w["term"]) == ["mintime", "effort"] and abs(w["weight"].sum() - 1.0) < 1e-12
+    hist, _ = oracle_result["history"]
+    assert list(hist.columns) == ["evaluation", "w_mintime", "w_effort", "loss", "status", "solve_s"]
+    assert np.allclose(hist[["w_mintime", "w_effort"]].sum(axis=1), 1.0)
+    assert hist["evaluation"].tolist() == list(range(len(hist)))
+    # the first evaluation is the start (equal weights), the best one the answer
+    assert hist["w_effort"].iloc[0] == pytest.approx(0.5)
+    assert hist["loss"].min() == pytest.approx(oracle_result["summary"]["loss_identified"], abs=1e-4)
+    fit, _ = oracle_result["fit"]
+    assert set(fit["role"]) == {"train", "test"} and set(fit["weights"]) == {"default", "identified"}
+    assert set(fit["determinant"]) == {"q1", "q2"}
+    ident = fit[fit["weights"] == "identified"]
+    assert (ident["rms"] < 1e-2).all() and (ident["r2_keyframes"] > 0.999).all()
+    out = {r: tmp_path / f"{r}.parquet" for r in ("weights", "history", "fit")}
+    stage.write(oracle_result, out)
+    df, units, meta = read_table(out["history"])
+    assert units["loss"] == "deg (RMS)" and "Mombaur" in meta["method"]
+    assert W.read_weights(out["weights"]) == pytest.approx(oracle_result["summary"]["weights"])
+
+
+class _Quadratic:
+    """A predictor whose curve is linear in the weights: q(u) = w0 a(u) + w1 b(u) + w2 c(u)."""
+
+    names = ["a", "b", "c"]
+    determinants = ["q"]
+
+    def __init__(self):
+        u = np.linspace(0, 1, 51)
+        self.basis = {"a": np.sin(np.pi * u), "b": u**2, "c": np.cos(3 * u)}
+        self.pct = 100 * u
+        self.calls = 0
+
+    def predict(self, w, params=None):
+        self.calls += 1
+        return {"q": 50 * sum(w[n] * self.basis[n] for n in self.names)}, {"success": True, "status": "ok", "solve_s": 0.0}
+
+
+def test_outer_loop_recovers_three_weights_deterministically():
+    p = _Quadratic()
+    true = {"a": 0.2, "b": 0.5, "c": 0.3}
+    ref = metrics.Reference("truth", p.pct, p.predict(true)[0])
+    opts = {"maxfev": 400, "xatol": 1e-6, "fatol": 1e-10}
+    r1 = bilevel.identify(p, p.names, [ref], ["q"], {"a": 1, "b": 1, "c": 1}, opts)
+    r2 = bilevel.identify(_Quadratic(), p.names, [ref], ["q"], {"a": 1, "b": 1, "c": 1}, opts)
+    for k, v in true.items():
+        assert r1["weights"][k] == pytest.approx(v, rel=1e-3)
+    assert [h["loss"] for h in r1["history"]] == [h["loss"] for h in r2["history"]]  # deterministic
+
+
+def test_log_ratio_parametrisation():
+    names = ["x", "y", "z"]
+    w = {"x": 0.1, "y": 0.6, "z": 0.3}
+    th = W.to_theta(w, names)
+    assert th == pytest.approx([np.log(6.0), np.log(3.0)])
+    assert W.to_weights(th, names) == pytest.approx(w)
+    assert sum(W.to_weights([40.0, -40.0], names).values()) == pytest.approx(1.0)
+    with pytest.raises(ValueError):
+        W.normalise({"x": -1.0, "y": 2.0})
+
+
+def test_loss_is_the_pooled_rms_in_degrees():
+    pct = metrics.grid(11)
+    ref = metrics.Reference("r", pct, {"a": np.zeros(11), "b": np.zeros(11)})
+    curves = {"a": np.full(11, 3.0), "b": np.full(11, 4.0)}
+    assert metrics.rms_loss({"r": curves}, [ref], ["a", "b"]) == pytest.approx(np.sqrt((9 + 16) / 2))
+    # time normalisation: a curve sampled over 2 s on 0..100 %
+    t = np.linspace(0.0, 2.0, 21)
+    assert metrics.time_normalise(t, t**2, 3) == pytest.approx([0.0, 1.0, 4.0])
+    with pytest.raises(KeyError, match="no determinant 'c'"):
+        metrics.rms_loss({"r": curves}, [ref], ["c"])
+
+
+def test_parameter_weighted_objective_scales_its_term():
+    """ParameterWeighted(effort) at cost_weight w is w times the plain effort objective."""
+    from predyn.tasks.build import build_case
+
+    plain = build_case(REPO / "config/tasks/arm2_lift.yaml", "lift", root=REPO, overrides={"terms": [{"type": "effort"}]})
+    weighted = build_case(REPO / "config/tasks/arm2_lift.yaml", "lift", root=REPO,
+                          overrides={"terms": [{"type": "effort", "weight": 0.25}]}, weight_parameters=True)
+    assert any(p.name == "cost_weight:effort" for p in weighted.transcription.parameters)
+    pa, pb = plain.problem, weighted.problem
+    x = pa.pack_x()
+    j1 = pa.values(x, pa.pack_p())["J"].item()
+    assert pb.values(x, pb.pack_p())["J"].item() == pytest.approx(0.25 * j1)  # the file's weight is the default
+    assert pb.values(x, pb.pack_p({"cost_weight:effort": 3.0}))["J"].item() == pytest.approx(3.0 * j1)
+    with pytest.raises(InputError, match="each term type once"):
+        build_case(REPO / "config/tasks/arm2_lift.yaml", "lift", root=REPO,
+                   overrides={"terms": [{"type": "effort"}, {"type": "effort", "normalise": True}]}, weight_parameters=True)
+
+
+def _weights_file(path, weights):
+    write_table(path, pd.DataFrame({"term": list(weights), "weight": list(weights.values())}), W.WEIGHTS_UNITS)
+    return path
+
+
+def test_read_weights_errors_name_the_table(tmp_path):
+    with pytest.raises(InputError, match="absent"):
+        W.read_weights(tmp_path / "none.parquet", where="task.yaml")
+    bad = _weights_file(tmp_path / "bad.parquet", {"a": 0.5, "b": 0.6})
+    with pytest.raises(InputError, match="sum to 1"):
+        W.read_weights(bad)
+
+
+def test_weights_from_sets_the_cost_weights_in_the_builder(tmp_path, monkeypatch):
+    """A whole-body case with weights_from: the builder sets cost_weight:<name> from the
+    table (the NLP assembly is stubbed: only the parameters are checked)."""
+    import predyn.tasks.wholebody as wb
+
+    class StubNLP:
+        def __init__(self, *a, **k):
+            pass
+
+    def stub_groups(body, layout, phases, terms, trc, params, closed_end, end_phase=None):
+        wb.name_cost_terms(terms, params)
+        return []
+
+    monkeypatch.setattr(wb, "AssembledNLP", StubNLP)
+    monkeypatch.setattr(wb, "assemble_groups", stub_groups)
+    task = wb.load_wholebody_task(REPO / "config/tasks/walking.yaml")
+    terms = list(task.case("step")["terms"]) + [{"type": "zmp_support", "mode": "cost", "name": "stability"}]
+    table = _weights_file(tmp_path / "weights.parquet", {"joint_torques": 0.3, "stability": 0.7})
+    s = wb.build_wholebody_case(task, "step", root=REPO, overrides={"terms": terms, "weights_from": str(table)})
+    p = s.params.pack()
+    assert p[s.params.slice("cost_weight:joint_torques")] == pytest.approx([0.3])
+    assert p[s.params.slice("cost_weight:stability")] == pytest.approx([0.7])
+    unknown = _weights_file(tmp_path / "unknown.parquet", {"joint_torques": 0.4, "smoothness": 0.6})
+    with pytest.raises(InputError, match="weights_from") as err:
+        wb.build_wholebody_case(task, "step", root=REPO, overrides={"terms": terms, "weights_from": str(unknown)})
+    assert "smoothness" in str(err.value) and "walking.yaml" in str(err.value)
+
+
+def test_config_entries_are_checked():
+    e = oracle_entry()
+    assert spec.check([e], root=REPO)[0][0] == "arm2"
+    bad = {**e, "train": [{"oracle": {"weights": {"mintime": 1.0}}}]}
+    with pytest.raises(InputError, match=r"identify\.0\.train\.0\.oracle\.weights"):
+        spec.check([bad], root=REPO)
+    with pytest.raises(InputError, match="name used once"):
+        spec.check([e, e], root=REPO)
+    with pytest.raises(InputError, match="identify.0.start"):
+        spec.check([{**e, "start": {"jerk": 1.0}}], root=REPO)
