@@ -1,0 +1,30 @@
+# Cost-weight identification of the walking step (issue 17 sec. 3; rule identify,
+# predyn.identify). Opt in, over the default config:
+#   tools/run.sh --configfile config/identify_walking.yaml
+# Writes results/identify/walking/walking_subject01/{weights,history,fit}.parquet.
+# Candidate cost terms: the step's effort (joint_torques, normalised by the torque limits),
+# the effort on the joints' anatomical moment vectors (joint_moments) and the ZMP's
+# distance from the support polygon's centre (zmp_support as a cost); each divided by its
+# value at the feasible solution (book eq. 8.19). Train: the processed subject01 walk
+# (results/mocap/subject01_walk1/cycles.parquet, rule cycles of the mocap stage: its mean
+# gait cycle); test: the Schwartz 2008 Free-speed band (never fitted).
+# Cost: each evaluation is one optimal solve of the step warm started from the last one,
+# 30-60 s on one core (the first one adds the 14 s build and the feasible stage); at most
+# `maxfev` evaluations plus 4 fit solves: budget <= 45 x 60 s ~ 45 min on 2 cores (not
+# run to completion while this was written: see the README).
+identify:
+  - name: walking_subject01
+    description: "walking step: effort + moment effort + stability, fitted to subject01_walk1, tested on Schwartz 2008 Free"
+    task: config/tasks/walking.yaml
+    case: step
+    terms: [joint_torques, moment_effort, stability]
+    add_terms:
+      - {type: joint_moments, normalise: true, name: moment_effort, weight: 0.0}
+      - {type: zmp_support, name: stability, weight: 0.0}
+    default: {joint_torques: 1.0, moment_effort: 0.0, stability: 0.0}
+    start: {joint_torques: 0.8, moment_effort: 0.1, stability: 0.1}
+    train:
+      - {trial: subject01_walk1}
+    test:
+      - {schwartz2008: Free}
+    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 40}
