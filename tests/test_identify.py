@@ -196,3 +196,13 @@ def test_config_entries_are_checked():
         spec.check([e, e], root=REPO)
     with pytest.raises(InputError, match="identify.0.start"):
         spec.check([{**e, "start": {"jerk": 1.0}}], root=REPO)
+
+
+def test_weights_from_inputs_name_the_table_for_the_prediction_rules(tmp_path):
+    f = tmp_path / "task.yaml"
+    f.write_text("task: t\nweights_from: results/identify/t/a/weights.parquet\n"
+                 "cases:\n  - {name: one}\n  - {name: two, weights_from: results/identify/t/b/weights.parquet}\n")
+    assert W.weights_from_inputs(f, "one") == ["results/identify/t/a/weights.parquet"]
+    assert W.weights_from_inputs(f, "two") == ["results/identify/t/b/weights.parquet"]
+    f.write_text("task: t\ncases:\n  - {name: one}\n")
+    assert W.weights_from_inputs(f, "one") == []

@@ -1,5 +1,6 @@
 # Box lifting (issue 11; book ch. 8): both stages of a lifting case in one job, its tables
 # (the contract's plus grf, zmp and box) and figures. Logic: predyn.tasks.lifting.
+from predyn.identify.weights import weights_from_inputs
 from predyn.tasks.lifting import load_lifting_task
 from predyn.tasks.spec import check_task_folders
 
@@ -17,6 +18,8 @@ ALL_TARGETS += [f"results/predict/{t}/{c}/summary.parquet" for t, c, _ in LIFT_C
 rule predict_lifting:
     input:
         task=lambda w: LIFT_FILE[(w.task, w.case)],
+        # an identified weights table (weights_from) is made by rule identify first
+        weights=lambda w: weights_from_inputs(LIFT_FILE[(w.task, w.case)], w.case),
     output:
         summary="results/predict/{task}/{case}/summary.parquet",
         profiles="results/predict/{task}/{case}/profiles.parquet",

@@ -1,5 +1,6 @@
 # Whole-body prediction with ground contact (walking): both stages of a case in one job,
 # since the build (per-node derivatives) is the larger part of a short solve.
+from predyn.identify.weights import weights_from_inputs
 from predyn.tasks.wholebody import load_wholebody_task
 
 _WB_SPECS = {
@@ -14,6 +15,8 @@ ALL_TARGETS += [f"results/predict/{t}/{c}/summary.parquet" for t, c, _ in WB_CAS
 rule predict_wholebody:
     input:
         task=lambda w: WB_FILE[(w.task, w.case)],
+        # an identified weights table (weights_from) is made by rule identify first
+        weights=lambda w: weights_from_inputs(WB_FILE[(w.task, w.case)], w.case),
     output:
         summary="results/predict/{task}/{case}/summary.parquet",
         profiles="results/predict/{task}/{case}/profiles.parquet",

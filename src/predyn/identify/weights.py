@@ -100,3 +100,16 @@ def apply_weights_from(case, path, root="."):
     for n, w in weights.items():
         names[n]["weight"] = float(w)
     return terms
+
+
+def weights_from_inputs(task_file, case):
+    """[path] of the weights table a whole-body or lifting case reads (`weights_from` of
+    the case, else of the task), [] without one: the prediction rules' input, so that
+    Snakemake runs rule identify first."""
+    from predyn.schemas import read_yaml
+
+    data = read_yaml(task_file) or {}
+    for c in data.get("cases") or []:
+        if c.get("name") == case and c.get("weights_from"):
+            return [str(c["weights_from"])]
+    return [str(data["weights_from"])] if data.get("weights_from") else []
