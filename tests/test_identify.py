@@ -206,3 +206,28 @@ def test_weights_from_inputs_name_the_table_for_the_prediction_rules(tmp_path):
     assert W.weights_from_inputs(f, "two") == ["results/identify/t/b/weights.parquet"]
     f.write_text("task: t\ncases:\n  - {name: one}\n")
     assert W.weights_from_inputs(f, "one") == []
+
+
+def test_a_measured_walk_as_reference(tmp_path):
+    """A cycles table of the mocap stage's form: both feet's cycles pooled as the left
+    side's, the mean cycle the reference, its band from 3 cycles."""
+    import json
+
+    from predyn.identify.references import walking_trial
+
+    pct = np.linspace(0, 100, 51)
+    rows = []
+    for k, (foot, off) in enumerate((("l", -2.0), ("r", 0.0), ("l", 2.0))):
+        for det, f in (("hip_flexion", lambda p: 30 * np.cos(2 * np.pi * p / 100)), ("pelvic_tilt", lambda p: 10 + 0 * p)):
+            name = det if det.startswith("pelvic") else f"{det}_{foot}"
+            rows.append(pd.DataFrame({"trial": "t", "cycle": k + 1, "foot": foot, "pct": pct, "determinant": name,
+                                      "value": f(pct) + off}))
+    path = tmp_path / "cycles.parquet"
+    write_table(path, pd.concat(rows, ignore_index=True), {"pct": "%", "value": "deg", "cycle": ""},
+                {"cycles": json.dumps([["l", 0.0, 1.0], ["r", 0.5, 1.5], ["l", 1.0, 2.0]])})
+    ref = walking_trial({"trial": "t"}, path, n=101)
+    assert set(ref.mean) == {"hip_flexion_l", "pelvic_tilt"}
+    assert ref.mean["hip_flexion_l"] == pytest.approx(30 * np.cos(2 * np.pi * ref.pct / 100), abs=0.2)
+    assert ref.mean["pelvic_tilt"] == pytest.approx(10.0)
+    # band mean +- 1.96 SD of (-2, 0, 2): SD 2
+    assert (ref.upper["pelvic_tilt"] - ref.mean["pelvic_tilt"]) == pytest.approx(1.96 * 2.0)

@@ -60,7 +60,7 @@ def run(entry, files=None, data_dir=None, mocap_trials=None, root=".", progress=
     files = dict(files or {})
     pred = make_predictor(entry, root, data_dir, progress)
     names = list(pred.names)
-    dets = list(entry.get("determinants") or pred.determinants)
+    given = entry.get("determinants")
     default = _weights(entry, "default", names, pred.default_weights())
     start = _weights(entry, "start", names, default)
     settings = {k: entry[k] for k in ("n_points", "side") if k in entry}
@@ -68,6 +68,21 @@ def run(entry, files=None, data_dir=None, mocap_trials=None, root=".", progress=
     train = [build(r) for r in entry["train"]]
     test = [build(r) for r in entry.get("test") or []]
     pred.reset()  # an oracle's solution is no warm start for the identification
+    # the loss's determinants: those given (each must be in every training trial), else the
+    # engine's that every training trial has
+    if given:
+        dets = list(given)
+        for r in train:
+            miss = [d for d in dets if d not in r.mean]
+            if miss:
+                raise ValueError(f"identify {entry['name']}: training trial {r.name} has no {miss} (has {sorted(r.mean)})")
+    else:
+        dets = [d for d in pred.determinants if all(d in r.mean for r in train)]
+        left = [d for d in pred.determinants if d not in dets]
+        if left:
+            progress(f"determinants not in every training trial, left out of the loss: {left}")
+    if not dets:
+        raise ValueError(f"identify {entry['name']}: no determinant common to the prediction and the training trials")
     progress(f"{pred.task}/{entry['name']}: {len(names)} weights {names}; train {[r.name for r in train]}, "
              f"test {[r.name for r in test]}; start {start}")
     res = bilevel.identify(pred, names, train, dets, start, entry.get("optimizer"), progress)
@@ -83,8 +98,9 @@ def run(entry, files=None, data_dir=None, mocap_trials=None, root=".", progress=
                     progress(f"fit at the {label} weights, {r.name}: the prediction failed ({info['status']})")
                     c = {d: np.full(len(r.pct), np.nan) for d in dets}
                 curves[r.name] = c
-                fit += fit_rows(c, r, dets, role, label)
-            errors[(label, role)] = rms_loss(curves, refs, dets) if refs else float("nan")
+                fit += fit_rows(c, r, [d for d in dets if d in r.mean], role, label)
+            common = [d for d in dets if all(d in r.mean for r in refs)]
+            errors[(label, role)] = rms_loss(curves, refs, common) if refs and common else float("nan")
     wall = time.perf_counter() - t0
     summary = {
         "task": pred.task, "name": entry["name"], "engine": pred.engine, "n_weights": len(names),
