@@ -103,3 +103,15 @@ def test_ball_joint_groups_of_the_whole_body_model():
     assert groups[("hip_flexion_r", "hip_adduction_r", "hip_rotation_r")] == "pelvis_rotation"
     assert groups[("ankle_dorsiflexion_l", "ankle_inversion_l")] == "knee_flexion_l"
     assert ("knee_flexion_r",) not in groups and not any("knee_flexion_r" in g for g in groups)
+
+
+def test_segment_inclination_rows_against_the_angle():
+    from predyn.predict.gait_terms import SegmentInclination
+
+    term = SegmentInclination(segments=(("a", "b"),), max_deg=10.0)
+    for angle, inside in ((0.0, True), (9.0, True), (-9.5, True), (11.0, False), (170.0, True), (60.0, False)):
+        r = np.deg2rad(angle)
+        pos = {"a": [0.1, 0.2, 0.0], "b": [0.1 + 0.5 * np.sin(r), 0.2 + 0.5 * np.cos(r), 0.0]}
+        v = float(np.asarray(ca.DM(term.value([_node({}, positions=pos)]))).ravel()[0])
+        assert v == pytest.approx(np.cos(r) ** 2 - np.cos(np.deg2rad(10.0)) ** 2, abs=1e-12)
+        assert (v >= 0) is inside

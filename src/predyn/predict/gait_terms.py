@@ -155,4 +155,44 @@ class JointMoments(JointTorques):
         return ca.vertcat(*[rows[i] for i in d.body.actuated])
 
 
-GAIT_TERMS = (FreeMoment, PointDistance, JointMoments)
+@dataclass
+class SegmentInclination(Term):
+    """Segments (each a pair of model points) within max_deg of the global vertical (Y):
+    rows cos^2(angle) - cos^2(max) >= 0 with cos^2(angle) = dy^2 / |b - a|^2 (either end
+    up). E.g. a lift that ends standing: the trunk (midhip to neck_lower) and the thighs
+    near vertical at the end."""
+
+    kind = "segment_inclination"
+    schema_props = {"segments": {"type": "array", "minItems": 1, "items": {"type": "array", "items": {"type": "string"},
+                                                                             "minItems": 2, "maxItems": 2}},
+                    "max_deg": {"type": "number", "exclusiveMinimum": 0, "maximum": 90}}
+    segments: tuple = ()
+    max_deg: float = 10.0
+
+    @classmethod
+    def from_spec(cls, spec, ctx):
+        names = {p.name for p in ctx.model.points}
+        for k, seg in enumerate(spec["segments"]):
+            for e, n in enumerate(seg):
+                if n not in names:
+                    from predyn.errors import InputError
+
+                    raise InputError(ctx.path, f"terms.segment_inclination.segments.{k}.{e}", f"a point of model {ctx.model.name}", n)
+        return cls(**_common(spec), segments=tuple(tuple(s) for s in spec["segments"]), max_deg=float(spec.get("max_deg", 10.0)))
+
+    def value(self, nodes):
+        d = nodes[0]
+        rows = []
+        for a, b in self.segments:
+            v = d.position(b) - d.position(a)
+            rows.append(v[1] ** 2 / ca.sumsqr(v) - np.cos(np.deg2rad(self.max_deg)) ** 2)
+        return ca.vertcat(*rows)
+
+    def bounds(self, nodes):
+        return 0.0, np.inf, 1.0
+
+    def labels(self, n):
+        return [f"{a}-{b}" for a, b in self.segments][:n]
+
+
+GAIT_TERMS = (FreeMoment, PointDistance, JointMoments, SegmentInclination)
