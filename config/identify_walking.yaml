@@ -8,10 +8,10 @@
 # value at the feasible solution (book eq. 8.19). Train: the processed subject01 walk
 # (results/mocap/subject01_walk1/cycles.parquet, rule cycles of the mocap stage: its mean
 # gait cycle); test: the Schwartz 2008 Free-speed band (never fitted).
-# Cost: each evaluation is one optimal solve of the step warm started from the last one,
-# 30-60 s on one core (the first one adds the 14 s build and the feasible stage); at most
-# `maxfev` evaluations plus 4 fit solves: budget <= 45 x 60 s ~ 45 min on 2 cores (not
-# run to completion while this was written: see the README).
+# Cost: each evaluation is one optimal solve of the step warm started from the last one
+# (measured with these terms on 2 shared cores: build 18 s, feasible 24 s, first optimal
+# 70 s, a warm-started one 33 s); at most `maxfev` evaluations plus 4 fit solves: about
+# 25-40 min (not run to completion while this was written: see the README).
 identify:
   - name: walking_subject01
     description: "walking step: effort + moment effort + stability, fitted to subject01_walk1, tested on Schwartz 2008 Free"
