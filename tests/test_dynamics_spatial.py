@@ -391,6 +391,7 @@ def test_wholebody_derivatives(wholebody_case):
         assert dyn.id_derivatives.sparsity_out(k) == jac.sparsity_out(k), k
 
 
+@pytest.mark.slow
 def test_drop_in_for_existing_helpers():
     """Code written for Dynamics runs unchanged on SpatialDynamics (the forward-dynamics
     helper of tasks.truth: symbolic calls, ca.jacobian w.r.t. the `qdd` attribute), and

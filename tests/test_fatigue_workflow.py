@@ -63,6 +63,7 @@ def project(tmp_path_factory):
     return p
 
 
+@pytest.mark.slow
 def test_endurance_and_fit_tables(project):
     et, units, meta = read_table(project / "results/fatigue/endurance.parquet")
     for col in ("joint_region", "intensity", "et_model_s", "et_published_s", "F", "R", "L"):
@@ -80,6 +81,7 @@ def test_endurance_and_fit_tables(project):
     assert (project / "results/figures/fatigue/endurance_curves.png").stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_task_tables(project):
     short, units, meta = read_table(project / "results/fatigue/tasks/short.parquet")
     assert {"time", "joint", "TL", "MR", "MA", "MF", "capacity"} <= set(short.columns)
@@ -95,6 +97,7 @@ def test_task_tables(project):
     assert "strength tau>=0: constant 68.6 N m" in log
 
 
+@pytest.mark.slow
 def test_bad_profiles_fail_naming_file_column_row(project, tmp_path):
     bad = profiles()
     bad.loc[13, "tau"] = np.nan

@@ -59,6 +59,7 @@ LIFT = (TASKS / "arm2_lift.yaml").read_text()
 
 
 # -- §1 duplicate names -----------------------------------------------------------------
+@pytest.mark.slow
 def test_two_task_files_with_one_task_case_are_an_error_naming_both(tmp_path):
     proj = project(tmp_path, ["config/tasks/arm2_lift.yaml", "config/tasks/copy.yaml"])
     shutil.copy(proj / "config/tasks/arm2_lift.yaml", proj / "config/tasks/copy.yaml")
@@ -68,6 +69,7 @@ def test_two_task_files_with_one_task_case_are_an_error_naming_both(tmp_path):
     assert "config/tasks/copy.yaml" in out and "config/tasks/arm2_lift.yaml" in out and "'arm2'" in out, out[-3000:]
 
 
+@pytest.mark.slow
 def test_two_task_files_with_one_task_name_are_an_error_naming_both(tmp_path):
     """A copy of arm2_lift.yaml that keeps `task: arm2` is an error at parse time even when its
     cases have other names (it would share results/predict/arm2/ with the lift)."""
@@ -222,6 +224,7 @@ FAKE = textwrap.dedent("""
 """)
 
 
+@pytest.mark.slow
 def test_every_script_ends_an_input_error_with_its_one_line_message(tmp_path):
     scripts = sorted((REPO / "workflow" / "scripts").glob("*.py"))
     procs = {}
@@ -238,6 +241,7 @@ def test_every_script_ends_an_input_error_with_its_one_line_message(tmp_path):
         assert "Traceback" not in err and "Traceback" not in log.read_text(), name
 
 
+@pytest.mark.slow
 def test_job_time_input_error_reaches_the_console_with_the_default_profile(tmp_path):
     prof = yaml.safe_load((REPO / "workflow/profiles/default/config.yaml").read_text())
     assert prof.get("show-failed-logs") is True
@@ -252,6 +256,7 @@ def test_job_time_input_error_reaches_the_console_with_the_default_profile(tmp_p
     assert "study options.load" in log[-1] and "no_such_load" in log[-1] and "Traceback" not in "\n".join(log)
 
 
+@pytest.mark.slow
 def test_bad_model_file_stops_the_run_before_any_job(tmp_path):
     proj = project(tmp_path, ["config/tasks/arm2_lift.yaml"])
     m = proj / "config/models/arm2.yaml"
@@ -329,6 +334,7 @@ def small_mocap(proj):
     return f"results/mocap/{cfg['mocap']['synthetic']['trial']}/joints.parquet"
 
 
+@pytest.mark.slow
 def test_two_runs_give_identical_parquet_files_except_timing_columns(tmp_path):
     # one pendulum case (both stages) and the synthetic trial's IK (its tables carried the
     # IK wall time in their schema metadata before issue 9)
@@ -370,6 +376,7 @@ def test_readme_documents_outputs_logs_recordings_and_report():
         assert must in text, must
 
 
+@pytest.mark.slow
 def test_run_sh_report_works_from_a_clean_project(tmp_path):
     proj = project(tmp_path / "p")
     shutil.copytree(REPO / "tools", proj / "tools")

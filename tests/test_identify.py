@@ -41,6 +41,7 @@ def oracle_result():
     return stage.run(entry, root=REPO)
 
 
+@pytest.mark.slow
 def test_oracle_gives_the_known_weights_back(oracle_result):
     got = oracle_result["summary"]["weights"]
     for k, v in TRUE.items():
@@ -53,6 +54,7 @@ def test_oracle_gives_the_known_weights_back(oracle_result):
     assert s["wall_s"] < 60.0
 
 
+@pytest.mark.slow
 def test_oracle_tables(oracle_result, tmp_path):
     w, _ = oracle_result["weights"]
     assert list(w["term"]) == ["mintime", "effort"] and abs(w["weight"].sum() - 1.0) < 1e-12

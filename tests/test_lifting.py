@@ -66,6 +66,7 @@ def test_box_inertia_closed_form_against_point_masses():
     np.testing.assert_allclose(box_inertia(9.0, size), num, rtol=2e-3, atol=1e-6)
 
 
+@pytest.mark.slow
 def test_box_wrench_against_finite_differences_of_its_pose(setup):
     """F = m (a_c - g) and M = I_w alpha + omega x I_w omega, with a_c, omega, alpha from
     central differences of the numeric box pose along a spline motion."""
@@ -101,6 +102,7 @@ def test_box_wrench_against_finite_differences_of_its_pose(setup):
         np.testing.assert_allclose(M, expected, rtol=1e-3, atol=1e-4 * np.abs(expected).max())
 
 
+@pytest.mark.slow
 def test_static_posture_holds_the_box_and_the_ground_carries_body_and_box(setup):
     """At rest in the start posture: hands on the handles (numpy positions), palms along
     the box's width, the ground reaction = (body + box) weight, and with the GRF applied
@@ -133,6 +135,7 @@ def test_static_posture_holds_the_box_and_the_ground_carries_body_and_box(setup)
         np.testing.assert_allclose(normal, [0.0, 0.0, -sign], atol=1e-6)
 
 
+@pytest.mark.slow
 def test_hand_axes_at_neutral_are_medial_palms_and_downward_fingers(setup):
     model, dyn = setup.model, setup.body.dyn
     rots = np.asarray(dyn.frames(model.neutral)[1])
@@ -148,6 +151,7 @@ def test_hand_axes_at_neutral_are_medial_palms_and_downward_fingers(setup):
     np.testing.assert_allclose(v / np.linalg.norm(v), [0.0, -1.0, 0.0], atol=1e-9)
 
 
+@pytest.mark.slow
 def test_vision_and_clearance_rows_against_numpy(setup):
     """The vision row is the cosine of the angle between the head's forward axis and the
     eye-to-box vector; each clearance row the softmax of the sphere's distances beyond the
@@ -220,6 +224,7 @@ def test_box_distance_against_sampled_surface():
         assert box_distance(point, centre, rot, half) == pytest.approx(sampled, abs=0.01)
 
 
+@pytest.mark.slow
 def test_foot_targets_place_and_turn_the_feet(setup):
     from predyn.tasks.wholebody import _neutral_points
 
@@ -267,6 +272,7 @@ def solved():
     return setup, stages, ev
 
 
+@pytest.mark.slow
 def test_default_lift_solves_both_stages(solved):
     setup, stages, ev = solved
     assert stages["feasible"]["success"], stages["feasible"]["status"]
@@ -275,6 +281,7 @@ def test_default_lift_solves_both_stages(solved):
     assert stages["optimal"]["f"] < 0.95
 
 
+@pytest.mark.slow
 def test_default_lift_physics_on_the_profile_grid(solved):
     """With the GRF applied the six virtual generalized forces vanish (< 1e-6 of body
     weight x stature); the body and the box start and end at rest, so the ground's
@@ -307,6 +314,7 @@ def test_default_lift_physics_on_the_profile_grid(solved):
     np.testing.assert_allclose(ev["box_centre"][:, -1], setup.box_positions["end"], atol=1e-3)
 
 
+@pytest.mark.slow
 def test_rest_ends_tie_exactly_the_released_control_points(setup):
     """A rest end (q' = 0; with accelerations q'' = 0 too) of the clamped spline involves
     only the end control point and the released ones (basis rows, independent of the
@@ -333,6 +341,7 @@ def test_rest_ends_tie_exactly_the_released_control_points(setup):
     assert np.all(np.isinf(setup.nlp.lbx[na : 2 * na])) and np.all(np.isfinite(setup.nlp.lbx[2 * na : 3 * na]))
 
 
+@pytest.mark.slow
 def test_hand_distance_is_held_at_the_inner_knots_only(setup):
     """At u = 0 and 1 the grips fix both hands; the distance rows there would repeat them."""
     knots = np.round(setup.layout.spline.breakpoints, 12)

@@ -138,6 +138,7 @@ def test_rigid_fit_recovers_a_rotation(rng):
     assert np.allclose(rr, r) and np.allclose(tt, [1, 2, 3])
 
 
+@pytest.mark.slow
 def test_synthetic_trial_recovered_within_one_degree(tmp_path):
     """The issue's known-answer test: C3D written in a Z-up lab frame with noise and a gap,
     read back with the config's axes, filtered, the subject scaled from the static trial,

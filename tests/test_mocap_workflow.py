@@ -55,6 +55,7 @@ def synthetic_run(tmp_path_factory, config):
     return project, proc
 
 
+@pytest.mark.slow
 def test_absent_data_skips_real_trials_with_a_message(synthetic_run, config):
     project, proc = synthetic_run
     for t in config["mocap"]["trials"]:
@@ -70,6 +71,7 @@ def test_absent_data_skips_real_trials_with_a_message(synthetic_run, config):
     assert "synthetic_recovery" in dry.stdout and "subject01_walk1" not in dry.stdout
 
 
+@pytest.mark.slow
 def test_synthetic_trial_outputs_and_recovery(synthetic_run):
     project, _ = synthetic_run
     d = project / "results" / "mocap" / "synthetic_walk"

@@ -6,11 +6,15 @@ import shutil
 import subprocess
 import sys
 
+import pytest
 import yaml
 
 from predyn.io import read_table
 
 from conftest import REPO
+
+# every test runs snakemake on a project
+pytestmark = pytest.mark.slow
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "workflow" / "Snakefile"), "--workflow-profile", "none"]
 

@@ -23,6 +23,9 @@ import pytest
 from conftest import REPO
 from test_studies_workflow import TARGET, assert_same_study_outputs, make_study_project, run_snakemake
 
+# a SLURM cluster and a study run through it
+pytestmark = pytest.mark.slow
+
 SLURM_LOCAL = REPO / "tools" / "slurm_local.sh"
 PROFILE = REPO / "workflow" / "profiles" / "slurm"
 TOOLS = ("slurmctld", "slurmd", "munged", "sbatch", "srun", "squeue", "scontrol")

@@ -29,12 +29,14 @@ def anderson_fits():
     return fits
 
 
+@pytest.mark.slow
 def test_every_published_surface_is_fitted(anderson_fits):
     assert len(anderson_fits) == 36 * 2
     assert set(anderson_fits["form"]) == {"sigmoid", "peak"}
     assert anderson_fits["success"].all()
 
 
+@pytest.mark.slow
 def test_done_when_r2_and_positivity(anderson_fits):
     thr = CFG["fit"]["r2_threshold"]
     # the peak reading represents every published surface
@@ -52,6 +54,7 @@ def test_done_when_r2_and_positivity(anderson_fits):
     assert (anderson_fits["min_torque"] > 0).all()
 
 
+@pytest.mark.slow
 def test_percentile_cv_comes_from_anderson_sds(anderson_fits):
     assert (anderson_fits["cv_source"] == "anderson2007_sd_c1").all()
     row = anderson_fits[(anderson_fits.joint == "knee") & (anderson_fits.direction == "extension")

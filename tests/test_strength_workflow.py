@@ -10,6 +10,9 @@ import yaml
 
 from predyn.io import read_table
 
+# every test runs snakemake on a project
+pytestmark = pytest.mark.slow
+
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "workflow" / "Snakefile"),
              "--workflow-profile", "none", "--cores", "2"]

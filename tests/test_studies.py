@@ -137,6 +137,7 @@ def test_problem_without_cache_is_unchanged(tmp_path, monkeypatch):
     assert not (tmp_path / ".cache").exists()
 
 
+@pytest.mark.slow
 @needs_tcc
 def test_cached_solver_gives_identical_solutions_and_is_shared(tmp_path):
     cache = tmp_path / "cache"
@@ -160,6 +161,7 @@ def test_cached_solver_gives_identical_solutions_and_is_shared(tmp_path):
     assert other.problem.cache_info["key"] != first.problem.cache_info["key"]
 
 
+@pytest.mark.slow
 @needs_tcc
 def test_cache_busy_lock_and_damaged_entry(tmp_path):
     cache = tmp_path / "cache"

@@ -28,6 +28,9 @@ from predyn.studies.aggregate import RUN_DEPENDENT
 
 from conftest import REPO
 
+# every test runs the study workflow (snakemake subprocesses)
+pytestmark = pytest.mark.slow
+
 SNAKEFILE = REPO / "workflow" / "Snakefile"
 STUDY = "arm2_lift_demo"
 CASE_FILES = ("summary.parquet", "profiles.parquet", "feasible_x.parquet", "recording.rrd")

@@ -12,6 +12,9 @@ from predyn.tasks.wholebody_run import evaluate_grid, grf_table, mirror_full, so
 
 from conftest import REPO
 
+# every test reads the module's whole-body walking solve
+pytestmark = pytest.mark.slow
+
 DATA = REPO.parent / "shared" / "data"
 G = 9.8062
 

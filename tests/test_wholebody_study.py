@@ -82,6 +82,7 @@ def test_percentile_body_reads_the_table_and_names_what_is_missing(tmp_path):
         point_overrides({k: v for k, v in study.items() if k != "anthropometry"}, 5.0)
 
 
+@pytest.mark.slow
 def test_a_walking_case_for_another_body_has_its_mass_and_scaled_strength():
     """The whole-body model rebuilt for a body (mass from the segment tables sums to the
     body's), and the torque limits scaled by m h against the task's reference body."""

@@ -12,6 +12,9 @@ from predyn.io import read_recording_scalars, read_table
 
 from conftest import REPO
 
+# every test runs snakemake on a project
+pytestmark = pytest.mark.slow
+
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "workflow" / "Snakefile"), "--workflow-profile", "none"]
 
 
