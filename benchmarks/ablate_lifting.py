@@ -60,6 +60,14 @@ VARIANTS = {
     # the lift ends standing: trunk (pelvis to neck) and thighs within 10 deg of vertical at the end
     "upright_end": _add_terms(CASE, {"type": "segment_inclination", "mode": "endpoint", "at": "end", "max_deg": 10.0,
                                      "segments": [["midhip", "neck_lower"], ["hip_r", "knee_r"], ["hip_l", "knee_l"]]}),
+    # the trunk within 10 deg and the thighs within 20 deg of vertical at the end (the
+    # arms of the model do not reach the box's end height with both within 10 deg)
+    "upright_end_20": _add_terms(CASE, {"type": "segment_inclination", "mode": "endpoint", "at": "end", "max_deg": 10.0,
+                                        "segments": [["midhip", "neck_lower"]]},
+                                 {"type": "segment_inclination", "mode": "endpoint", "at": "end", "max_deg": 20.0,
+                                  "segments": [["hip_r", "knee_r"], ["hip_l", "knee_l"]]}),
+    # the book's weights are for its lift (Table 8.1: w1 0.1 effort, w2 0.9 stability); effort alone
+    "effort_only": lambda d: _case(d, CASE, weights={"effort": 1.0, "stability": 0.0}),
     "moment_effort": lambda d: {**d, "terms": [dict(t, type="joint_moments") if t["type"] == "joint_torques" and t.get("mode") == "cost"
                                                else t for t in d["terms"]]},
 }

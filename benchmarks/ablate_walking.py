@@ -68,6 +68,18 @@ VARIANTS = {
     # DOFs' generalized torques
     "moment_effort": lambda d: {**d, "terms": [dict(t, type="joint_moments") if t["type"] == "joint_torques" and t.get("mode") == "cost"
                                                else t for t in d["terms"]]},
+    "no_self_avoidance": lambda d: _terms(d, drop=("self_avoidance",)),
+    "no_arm_leg_coupling": lambda d: _terms(d, drop=("arm_leg_coupling",)),
+    # a shorter step at the same step time (0.5 m at 1.0 m/s, T = 0.5 s)
+    "step_0.5": lambda d: {**d, "gait": {**d["gait"], "step_length_m": 0.5, "speed_m_s": 1.0}},
+    "knee_free": lambda d: _terms(d, drop=("dof_value",)),
+    # the knee's 60 deg at the end of initial swing (73 % of the cycle, Ayyappa 1997), where
+    # swing-knee flexion peaks, instead of the middle of swing (80 %): u = 2 x 0.73 - 1
+    "knee_initial_swing": lambda d: {**d, "terms": [dict(t, at=0.46) if t["type"] == "dof_value" else t for t in d["terms"]]},
+    # the cubic effort of Ackermann & van den Bogert (2010, J Biomech 43:1055), on the
+    # normalised torques: peaks cost more, loads spread over joints
+    "effort_cubed": lambda d: {**d, "terms": [dict(t, exponent=3) if t["type"] == "joint_torques" and t.get("mode") == "cost"
+                                              else t for t in d["terms"]]},
     "free_moment": lambda d: _terms(d, add=[{"type": "free_moment", "mode": "path", "max_ratio_m": 0.01}]),
     # a diagnosis, not a model: the pelvis held to the normal range; the effort by DOF then
     # shows what the large rotation saves
@@ -83,6 +95,18 @@ VARIANTS = {
     # DOFs' generalized torques
     "moment_effort": lambda d: {**d, "terms": [dict(t, type="joint_moments") if t["type"] == "joint_torques" and t.get("mode") == "cost"
                                                else t for t in d["terms"]]},
+    "no_self_avoidance": lambda d: _terms(d, drop=("self_avoidance",)),
+    "no_arm_leg_coupling": lambda d: _terms(d, drop=("arm_leg_coupling",)),
+    # a shorter step at the same step time (0.5 m at 1.0 m/s, T = 0.5 s)
+    "step_0.5": lambda d: {**d, "gait": {**d["gait"], "step_length_m": 0.5, "speed_m_s": 1.0}},
+    "knee_free": lambda d: _terms(d, drop=("dof_value",)),
+    # the knee's 60 deg at the end of initial swing (73 % of the cycle, Ayyappa 1997), where
+    # swing-knee flexion peaks, instead of the middle of swing (80 %): u = 2 x 0.73 - 1
+    "knee_initial_swing": lambda d: {**d, "terms": [dict(t, at=0.46) if t["type"] == "dof_value" else t for t in d["terms"]]},
+    # the cubic effort of Ackermann & van den Bogert (2010, J Biomech 43:1055), on the
+    # normalised torques: peaks cost more, loads spread over joints
+    "effort_cubed": lambda d: {**d, "terms": [dict(t, exponent=3) if t["type"] == "joint_torques" and t.get("mode") == "cost"
+                                              else t for t in d["terms"]]},
     "free_moment": lambda d: _terms(d, add=[{"type": "free_moment", "mode": "path", "max_ratio_m": 0.01}]),
     "trunk_rotation_60": _limits({"spine*_rotation": 60.0}),
     "leg_gap": lambda d: _terms(d, add=[{"type": "point_distance", "mode": "path", "pairs": [
@@ -130,6 +154,7 @@ def run_variant(name, fn, case, data_dir):
         row[f"{r.quantity}:r2"] = r.r2_keyframes
     ref = {f"{r.quantity}:peak": r.peak_reference for r in cmp.itertuples(index=False)}
     ref.update({f"{r.quantity}:min": r.min_reference for r in cmp.itertuples(index=False)})
+    row["_profiles"] = profiles_table(setup, ev).assign(tau_passive=np.concatenate(list(ev["tau_passive"])))
     return row, ref, curves
 
 
@@ -149,6 +174,7 @@ def main():
     for name in args.variants.split(","):
         print(f"[ablate] {name}: building and solving", flush=True)
         row, ref, curves = run_variant(name, VARIANTS[name], args.case, args.data_dir)
+        row.pop("_profiles").to_parquet(out.with_name(f"{out.stem}_profiles_{name}.parquet"))
         rows.append(row)
         out.parent.mkdir(parents=True, exist_ok=True)
         curves.assign(variant=name).to_parquet(out.with_name(f"{out.stem}_curves_{name}.parquet"))

@@ -115,3 +115,18 @@ def test_segment_inclination_rows_against_the_angle():
         v = float(np.asarray(ca.DM(term.value([_node({}, positions=pos)]))).ravel()[0])
         assert v == pytest.approx(np.cos(r) ** 2 - np.cos(np.deg2rad(10.0)) ** 2, abs=1e-12)
         assert (v >= 0) is inside
+
+
+def test_cubic_effort_squares_to_the_cube_of_the_normalised_torque():
+    """joint_torques with exponent 3: the cost's (value / normaliser)^2 is |tau / limit|^3
+    (Ackermann & van den Bogert 2010), for either sign of tau."""
+    from predyn.predict.terms import JointTorques
+
+    lim = np.array([100.0, 50.0, 30.0])
+    tau = np.array([-40.0, 25.0, 0.0])
+    term = JointTorques(mode="cost", normalise=True, limits=lim, exponent=3.0)
+    node = SimpleNamespace(tau_active=ca.DM(tau), body=SimpleNamespace(actuated=[0, 1, 2]), param=lambda n: ca.DM(lim))
+    v = np.asarray(ca.DM(term.value([node]))).ravel()
+    np.testing.assert_allclose((v / lim) ** 2, np.abs(tau / lim) ** 3, atol=1e-9)
+    # exponent 2 (the book's) leaves the torques as they are
+    np.testing.assert_allclose(np.asarray(ca.DM(JointTorques(mode="cost", normalise=True, limits=lim).value([node]))).ravel(), tau)

@@ -152,7 +152,7 @@ class JointMoments(JointTorques):
             r = (R @ ca.DM(b0)).T @ M
             for k, i in enumerate(idx):
                 rows[i] = r[k]
-        return ca.vertcat(*[rows[i] for i in d.body.actuated])
+        return self._powered(ca.vertcat(*[rows[i] for i in d.body.actuated]), nodes)
 
 
 @dataclass

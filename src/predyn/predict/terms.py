@@ -122,10 +122,13 @@ class JointTorques(Term):
 
     needs_dynamics = True
     kind = "joint_torques"
-    schema_props = {"normalise": {"type": "boolean"}}
+    schema_props = {"normalise": {"type": "boolean"},
+                    "exponent": {"type": "number", "minimum": 2, "maximum": 4,
+                                 "description": "cost: integral of sum |tau / limit|^exponent (2: book eq. 7.26; 3: Ackermann & van den Bogert 2010's cubic)"}}
     normalise: bool = False
     limits: np.ndarray | None = None
     dof_names: tuple = ()
+    exponent: float = 2.0
 
     @classmethod
     def from_spec(cls, spec, ctx):
@@ -133,13 +136,25 @@ class JointTorques(Term):
             raise ValueError("torque_limits are needed for normalised effort or torque-limit constraints")
         if ctx.torque_limits is not None:
             ctx.params.add("torque_limit", ctx.torque_limits, "N m")
+        exponent = float(spec.get("exponent", 2.0))
+        if exponent != 2.0 and not (spec.get("mode") == "cost" and spec.get("normalise")):
+            raise ValueError("exponent other than 2 is for a normalised cost")
         return cls(**_common(spec), normalise=bool(spec.get("normalise", False)), limits=ctx.torque_limits,
-                   dof_names=tuple(ctx.actuated_names))
+                   dof_names=tuple(ctx.actuated_names), exponent=exponent)
 
     def value(self, nodes):
         d = nodes[0]
         # the muscles' share: with passive joint moments in the model, tau less them
-        return d.tau_active[d.body.actuated]
+        tau = d.tau_active[d.body.actuated]
+        return self._powered(tau, nodes)
+
+    def _powered(self, tau, nodes):
+        """For an exponent p != 2 the cost's square of value / limit is |tau / limit|^p:
+        value = limit |tau / limit|^(p/2) (smoothed at 0 by 1e-6 of the limit)."""
+        if self.exponent == 2.0 or self.mode != "cost":
+            return tau
+        lim = nodes[0].param("torque_limit")
+        return lim * (((tau / lim) ** 2 + 1e-12) ** (self.exponent / 4.0))
 
     def labels(self, n):
         return list(self.dof_names) if len(self.dof_names) == n else super().labels(n)
