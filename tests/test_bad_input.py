@@ -327,6 +327,53 @@ def test_predict_study_value_outside_the_task_field_schema():
     assert err.field == "studies.run.0.grid.torque_limit_Nm" and "torque_limits" in msg and "got -5" in msg
 
 
+def test_config_files_in_the_order_snakemake_applies_them():
+    """workflow.configfiles lists the --configfile files before the Snakefile's configfile:
+    (appended when the Snakefile is parsed), although the command line's override it."""
+    from types import SimpleNamespace
+
+    from predyn.workflow_support import config_files
+
+    extra = "studies_mine.yaml"
+    wf = SimpleNamespace(configfiles=[extra, "config/config.yaml"], overwrite_configfiles=[extra])
+    assert config_files(wf) == ["config/config.yaml", extra]
+    wf = SimpleNamespace(configfiles=["config/config.yaml"], overwrite_configfiles=[])
+    assert config_files(wf) == ["config/config.yaml"]
+
+
+def test_predict_study_errors_name_the_study_config_file_over_config_yaml(tmp_path):
+    """config/config.yaml has a studies section too: the --configfile that gives one wins."""
+    from predyn.schemas.checks import config_source
+
+    extra = tmp_path / "my_studies.yaml"
+    extra.write_text("studies:\n  run: []\n")
+    files = [str(REPO / "config" / "config.yaml"), str(extra)]
+    assert config_source("studies", files) == str(extra)
+    assert config_source("studies", files[:1]) == files[0]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("grid, field, text", [
+    ("control_points: [3]", "studies.run.0.grid.control_points.0", "3 is less than the minimum of 4"),
+    ("torque_limit_Nm: [-5]", "studies.run.0.grid.torque_limit_Nm.0", "-5 is less than or equal to the minimum of 0"),
+])
+def test_predict_study_value_in_a_separate_config_file_names_that_file(tmp_path, grid, field, text):
+    """tools/run.sh --configfile my_studies.yaml: a bad predict-study value stops the dry run
+    at parse time naming my_studies.yaml, not config/config.yaml (workflow/rules/studies.smk)."""
+    import subprocess
+    import sys
+
+    extra = tmp_path / "my_studies.yaml"
+    extra.write_text("studies:\n  run:\n    - name: bad_demo\n      task: config/tasks/arm2_lift.yaml\n"
+                     f"      case: lift\n      grid:\n        load_N: [0, 10]\n        {grid}\n")
+    r = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--configfile", str(extra)], cwd=REPO,
+                       capture_output=True, text=True)
+    out = r.stdout + r.stderr
+    assert r.returncode != 0
+    assert f"{extra}: field '{field}': expected {text}" in out, out[-3000:]
+    assert "config/config.yaml: field 'studies" not in out
+
+
 # -- motion capture: a TRC cut mid-line, a force clock that does not match the markers' ---
 def _markers(n=50, rate=50.0, k=6):
     import numpy as np

@@ -45,8 +45,3 @@ TRUTH_TASKS = {s.name: f for f, s in _TASK_SPECS.items() if "truth" in s.data}
 CONVERGENCE_TASKS = {
     s.name: f for f, s in _TASK_SPECS.items() if "convergence" in s.data
 }
-
-
-def case_outputs(pattern):
-    """`pattern` formatted for every (task, case) of the prediction stage."""
-    return [pattern.format(task=t, case=c) for t, c, _ in PREDICT_CASES]

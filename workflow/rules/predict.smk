@@ -11,8 +11,12 @@ wildcard_constraints:
 # their own rule, wholebody.smk)
 PREDICT_TASK_RE = "|".join(sorted({t for t, _, _ in PREDICT_CASES}))
 
-ALL_TARGETS += case_outputs("results/predict/{task}/{case}/summary.parquet")
-ALL_TARGETS += case_outputs("results/figures/predict/{task}/{case}.png")
+from predyn.workflow_support import case_outputs
+
+ALL_TARGETS += case_outputs(
+    "results/predict/{task}/{case}/summary.parquet", PREDICT_CASES
+)
+ALL_TARGETS += case_outputs("results/figures/predict/{task}/{case}.png", PREDICT_CASES)
 
 
 rule feasible:

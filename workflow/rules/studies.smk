@@ -9,21 +9,28 @@ import re
 from pathlib import Path
 
 from predyn.schemas import validate as predyn_validate
+from predyn.schemas.checks import config_source
 from predyn.studies import load_studies
 from predyn.studies import optin
+from predyn.workflow_support import config_files
 
+# errors in the studies section name the config file that gives it (the last --configfile
+# with a `studies` key, else config/config.yaml)
+STUDIES_FILE = config_source("studies", config_files(workflow))
 # predyn's validator first (a failed oneOf says what is expected), then Snakemake's
 # (fills the schema's defaults)
 predyn_validate(
     config.setdefault("studies", {}),
     str(Path(workflow.basedir) / "schemas" / "studies.schema.yaml"),
-    "config/config.yaml",
+    STUDIES_FILE,
     prefix="studies",
 )
 validate(config["studies"], "../schemas/studies.schema.yaml")
-# table rows: checked against study_table.schema.yaml, errors name the file line
+# table rows: checked against study_table.schema.yaml, errors name the file line; study
+# values against the task field they set, errors name STUDIES_FILE
 STUDIES = load_studies(
     config["studies"],
+    source=STUDIES_FILE,
     table_schema=str(Path(workflow.basedir) / "schemas" / "study_table.schema.yaml"),
 )
 STUDY_ENTRY = {e["name"]: e for e in config["studies"]["run"]}
@@ -128,8 +135,12 @@ rule optin_study_not_configured:
         ),
     output:
         "{target}",
+    log:
+        "results/logs/studies/optin_study_not_configured/{target}.log",
     wildcard_constraints:
         target=optin.missing_pattern(config),
     localrule: True
+    conda:
+        "../envs/predyn.yaml"
     shell:
         "false"

@@ -40,12 +40,13 @@ rule predict_wholebody:
 
 # -- cause-and-effect studies (config key wholebody_studies; opt in) ---------------------
 from predyn.tasks.wholebody_study import check_studies, start_input, study_points
+from predyn.workflow_support import config_files
 
 # checked here (task, case, each value against the task field it sets); errors name the
 # config file that gives wholebody_studies
 WB_STUDIES = check_studies(
     config.get("wholebody_studies", []),
-    config_source("wholebody_studies", workflow.configfiles),
+    config_source("wholebody_studies", config_files(workflow)),
 )
 WB_STUDY_POINTS = {n: [d for d, _ in study_points(s)] for n, s in WB_STUDIES.items()}
 ALL_TARGETS += [
