@@ -130,3 +130,28 @@ def test_cubic_effort_squares_to_the_cube_of_the_normalised_torque():
     np.testing.assert_allclose((v / lim) ** 2, np.abs(tau / lim) ** 3, atol=1e-9)
     # exponent 2 (the book's) leaves the torques as they are
     np.testing.assert_allclose(np.asarray(ca.DM(JointTorques(mode="cost", normalise=True, limits=lim).value([node]))).ravel(), tau)
+
+
+def test_carried_box_with_handles_above_its_centre():
+    """Handles h above the centre: the centre lies h below the hands' midpoint along the
+    box's y axis, the grip targets h above a placement's centre, and the force at the
+    centre has the moment (c - mid) x F about the midpoint (a box accelerating forward
+    under a grip above it pitches unless the hands hold it: M_z = h F_x)."""
+    from predyn.predict.carried import CarriedBox
+
+    h, m = 0.14, 15.0
+    box = CarriedBox(m, (0.25, 0.35, 0.30), "hand_r", "hand_l", 0, 0, {}, (0.0, -9.81, 0.0), handle_height=h)
+    pos = {"hand_r": np.array([0.3, 0.8, 0.15]), "hand_l": np.array([0.3, 0.8, -0.15])}
+    acc = {"hand_r": np.array([2.0, 0.5, 0.0]), "hand_l": np.array([2.0, 0.5, 0.0])}
+    memo = {}
+    node = SimpleNamespace(position=lambda n: ca.DM(pos[n]), acceleration=lambda n: ca.DM(acc[n]),
+                           memo=lambda k, f: memo.setdefault(k, f()))
+    centre, rot = box.pose(node)
+    np.testing.assert_allclose(np.asarray(centre).ravel(), [0.3, 0.8 - h, 0.0], atol=1e-12)
+    F, M = box.wrench(node)
+    F, M = np.asarray(ca.DM(F)).ravel(), np.asarray(ca.DM(M)).ravel()
+    np.testing.assert_allclose(F, m * np.array([2.0, 0.5 + 9.81, 0.0]))
+    np.testing.assert_allclose(M, np.cross([0.0, -h, 0.0], F), atol=1e-12)
+    t = box.handle_targets([0.3, 0.66, 0.0])
+    np.testing.assert_allclose(t["r"], [0.3, 0.66 + h, 0.15])
+    np.testing.assert_allclose(t["l"], [0.3, 0.66 + h, -0.15])

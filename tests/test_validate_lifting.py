@@ -285,6 +285,27 @@ def test_geometry_plausible_and_consistent(geometry):
         assert g.loc["mean", k] == pytest.approx(0.5 * (a[k] + b[k]))
 
 
+def test_geometry_of_the_grip(geometry):
+    """The hands hold the box above its centre (its COM, the CSV's pose): the finger
+    markers sit 0.10-0.175 m (up to the half height of a 0.35 m box) above it at lift-off
+    and at the end in both trials, within 2 cm of each other; the lift task's handle
+    height (config/tasks/lifting.yaml, case millard2017_stoop) is their mean."""
+    import yaml
+
+    for k in ("stoop1", "stoop2"):
+        r = geometry.loc[k]
+        assert 0.10 < r["hands_above_box_m"] < 0.175
+        assert r["h_hands_liftoff_m"] - r["h1_m"] == pytest.approx(r["hands_above_box_m"], abs=0.02)
+        assert r["h_hands_end_m"] - r["h2_m"] == pytest.approx(r["hands_above_box_m"], abs=0.02)
+    assert abs(geometry.loc["stoop1", "hands_above_box_m"] - geometry.loc["stoop2", "hands_above_box_m"]) < 0.02
+    task = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "tasks" / "lifting.yaml").read_text())
+    case = next(c for c in task["cases"] if c["name"] == "millard2017_stoop")
+    m = geometry.loc["mean"]
+    assert case["box"]["handle_height_m"] == pytest.approx(m["hands_above_box_m"], abs=0.002)
+    assert case["box"]["start"]["height_m"] == pytest.approx(m["h1_m"], abs=0.002)
+    assert case["box"]["end"]["height_m"] == pytest.approx(m["h2_m"], abs=0.002)
+
+
 def test_geometry_lift_window_matches_the_mocap_stage(geometry):
     """T_lift_fingers_s is the mocap stage's lift window (finger markers, 8 Hz, 5-95 %); its
     processed cycles (if the mocap rules have run here) carry the same window."""

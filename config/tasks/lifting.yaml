@@ -159,9 +159,15 @@ cases:
       size_m: {width: 0.30, height: 0.35, depth: 0.25}
       # the box CSV gives the box's COM; its geometric centre is 0.05 m above it
       # (authors' model): h = 0.128 + 0.05 and 0.666 + 0.05 m, d from the ankle markers' midpoint
-      start: {height_m: 0.178, distance_m: 0.371}
-      end: {height_m: 0.716, distance_m: 0.239}
-      source: "Millard et al. (2017) stoop1/stoop2 box trajectories (*_15kgBox_2D.csv), mean of the two trials"
+      # the box's centre (the CSV's pose) at rest before lift-off and at the end, and the
+      # handles 0.141 m above it: the finger markers RFIN/LFIN there at lift-off and at the
+      # end (`python -m predyn.validate.lifting geometry`: h1_m, h2_m, hands_above_box_m,
+      # mean of the two trials). With the handles at the centre's height the grip was 14 cm
+      # lower than the subject's hands: standing upright could not reach it at the end.
+      start: {height_m: 0.128, distance_m: 0.371}
+      end: {height_m: 0.666, distance_m: 0.239}
+      handle_height_m: 0.141
+      source: "Millard et al. (2017) stoop1/stoop2 box trajectories (*_15kgBox_2D.csv) and finger markers, mean of the two trials"
     # the box ends below the hips, 0.24 m in front of the ankles: looking at it takes more
     # than the 50 deg cone (the static end posture is infeasible with it), so 80 deg here
     term_options:

@@ -3,8 +3,9 @@ mass and inertia whose pose follows the hands, and the reaction it puts on them.
 
 Box frame: origin at the box's centre; x along its depth (the handles' direction: forward
 when the box stands level in front of the body), y up its height, z across its width
-(right). The handles are on the two side faces at the centre's height, so the box centre
-is the midpoint of the two hand points, the hand distance is the box's width and the box's
+(right). The handles are on the two side faces, `handle_height` (m) above the centre
+(0: at the centre's height), so the box centre is the midpoint of the two hand points less
+handle_height along the box's y axis, the hand distance is the box's width and the box's
 z axis is the line from the left hand to the right one. The box is carried upright (its y
 axis the vertical made orthogonal to z: no pitch about its width axis), since the palms on
 its side faces can turn against it about their normals: a rigid grasp would need ~90 deg
@@ -81,9 +82,10 @@ class CarriedBox:
     gravity: tuple
     rotational: bool = False  # include I alpha + omega x I omega in the hands' load
     angular: object = field(default=None, compare=False, repr=False)  # _angular_function()
+    handle_height: float = 0.0  # m, the handles above the box's centre
 
     @classmethod
-    def for_model(cls, model, dyn, mass, size, hand_r="hand_r", hand_l="hand_l", rotational=False):
+    def for_model(cls, model, dyn, mass, size, hand_r="hand_r", hand_l="hand_l", rotational=False, handle_height=0.0):
         """The box held by the model's hand points, the hand axes from the neutral posture
         (palms medial: the right one to -z, the left one to +z; fingers down)."""
         frames = {"r": model.point(hand_r).frame, "l": model.point(hand_l).frame}
@@ -93,7 +95,13 @@ class CarriedBox:
             rot = rots[:, frames[side]].reshape(3, 3, order="F")
             axes[side] = (tuple(rot.T @ np.array([0.0, 0.0, medial])), tuple(rot.T @ np.array([0.0, -1.0, 0.0])))
         return cls(float(mass), tuple(float(v) for v in size), hand_r, hand_l, frames["r"], frames["l"], axes,
-                   tuple(float(g) for g in model.gravity), bool(rotational), _angular_function())
+                   tuple(float(g) for g in model.gravity), bool(rotational), _angular_function(), float(handle_height))
+
+    def handle_targets(self, centre):
+        """{'r', 'l'}: the hand points (3,) m of an upright box whose centre is at `centre`."""
+        c = np.asarray(centre, float) + np.array([0.0, self.handle_height, 0.0])
+        half = np.array([0.0, 0.0, 0.5 * self.width])
+        return {"r": c + half, "l": c - half}
 
     @property
     def width(self):
@@ -108,7 +116,9 @@ class CarriedBox:
         """(centre (3,), rotation (3, 3) box to global) at node d (NodeData)."""
         def compute():
             p_r, p_l = d.position(self.hand_r), d.position(self.hand_l)
-            return 0.5 * (p_r + p_l), _box_rotation(p_r - p_l)
+            rot = _box_rotation(p_r - p_l)
+            mid = 0.5 * (p_r + p_l)
+            return (mid - self.handle_height * rot[:, 1] if self.handle_height else mid), rot
         return d.memo("box_pose", compute)
 
     def hand_axes(self, d, side):
@@ -126,16 +136,26 @@ class CarriedBox:
                                                           d.acceleration(a) - d.acceleration(b)))
 
     def wrench(self, d):
-        """(F, M): force (N) and moment about the centre (N m) the hands apply to the box."""
+        """(F, M): force (N) on the box and moment (N m) about the hands' midpoint the hands
+        apply to it (about the centre when the handles are at its height)."""
         def compute():
+            # the centre's acceleration as the hands' midpoint's: exact for handles at the
+            # centre's height; with handles above it, the box's y axis turns only with the
+            # hand line's tilt (an upright box), whose rate terms are neglected
             a_c = 0.5 * (d.acceleration(self.hand_r) + d.acceleration(self.hand_l))
             F = self.mass * (a_c - ca.DM(self.gravity))
+            M = ca.SX.zeros(3)
+            if self.handle_height:
+                # F acts at the centre, handle_height below the hands' midpoint: its moment
+                # about the midpoint is carried by the hands as a free moment
+                _, rot = self.pose(d)
+                M = ca.cross(-self.handle_height * rot[:, 1], F)
             if not self.rotational:
-                return F, ca.SX.zeros(3)
+                return F, M
             _, rot = self.pose(d)
             omega, alpha = self._angular(d)
             i_w = ca.mtimes(rot, ca.mtimes(ca.DM(self.inertia), rot.T))
-            M = ca.mtimes(i_w, alpha) + ca.cross(omega, ca.mtimes(i_w, omega))
+            M = M + ca.mtimes(i_w, alpha) + ca.cross(omega, ca.mtimes(i_w, omega))
             return F, M
         return d.memo("box_wrench", compute)
 

@@ -59,9 +59,7 @@ class HandGrip(Term):
     def from_spec(cls, spec, ctx):
         box = ctx.task["box"]
         where = spec.get("box_at", spec.get("at", "start"))
-        centre = np.asarray(ctx.task["box_positions"][where], float)
-        half = np.array([0.0, 0.0, 0.5 * box.width])
-        return cls(**_common(spec), box=box, targets={"r": centre + half, "l": centre - half},
+        return cls(**_common(spec), box=box, targets=box.handle_targets(ctx.task["box_positions"][where]),
                    tolerance=float(spec.get("tolerance_m", 0.0)), fingers=bool(spec.get("fingers_along_handle", False)))
 
     def value(self, nodes):

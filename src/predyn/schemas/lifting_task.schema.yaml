@@ -34,6 +34,7 @@ $defs:
           depth: {type: number, exclusiveMinimum: 0, description: "front to back (m)"}
       start: {$ref: "#/$defs/place"}
       end: {$ref: "#/$defs/place"}
+      handle_height_m: {type: number, description: "the handles' height above the box's centre (m; default 0: at the centre's height)"}
       rotational_inertia: {type: boolean, description: "the box's I alpha + omega x I omega in the hands' load (default false; see predyn.predict.carried)"}
       source: {type: string}
   feet:

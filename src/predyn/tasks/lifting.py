@@ -148,7 +148,7 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
     loads = [ExternalLoad(f"box_{s}", model.point(p).frame, model.point(p).position) for s, p in hands.items()]
     dyn = make_dynamics(model, loads, formulation="spatial")
     box = CarriedBox.for_model(model, dyn, float(bx["mass_kg"]), size, hands["r"], hands["l"],
-                               rotational=bool(bx.get("rotational_inertia", False)))
+                               rotational=bool(bx.get("rotational_inertia", False)), handle_height=float(bx.get("handle_height_m", 0.0)))
     positions = {w: _box_position(bx[w], w, path) for w in ("start", "end")}
     load_models = {"box_r": box.hand_load, "box_l": box.hand_load}
     body = Body(model, dyn, active, model.neutral, params, [ld.name for ld in loads], load_models)

@@ -78,11 +78,10 @@ def grip_errors(setup, ev):
     q = ev["q"][:, [0, -1]]
     pos = np.asarray(setup.body.dyn.points.map(2)(q, np.zeros_like(q), np.zeros_like(q))[0])
     npts = len(names)
-    half = np.array([0.0, 0.0, 0.5 * setup.box.width])
     err = 0.0
     for k, where in enumerate(("start", "end")):
-        c = setup.box_positions[where]
-        for point, target in ((setup.box.hand_r, c + half), (setup.box.hand_l, c - half)):
+        h = setup.box.handle_targets(setup.box_positions[where])
+        for point, target in ((setup.box.hand_r, h["r"]), (setup.box.hand_l, h["l"])):
             err = max(err, float(np.linalg.norm(pos[:, k * npts + names.index(point)] - target)))
     return err
 

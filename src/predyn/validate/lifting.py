@@ -588,6 +588,7 @@ def _trial_geometry(c3d_path, rest_tol_m=0.002, lift_markers=("RFIN", "LFIN"), f
     t, bx, by = box["time"].to_numpy(), box["x"].to_numpy(), box["y"].to_numpy()
     i_lo, i_hi = lift_rise(by, bpath)
     t_off, t_on = lift_height_times(t, by, [0.0, 100.0], rest_tol_m, bpath)
+    i_off = int(np.argmin(np.abs(t - t_off)))  # the lift-off frame
     rest = t < t_off  # frames before lift-off
     rest &= by <= by[i_lo] + rest_tol_m
     fin = 0.5 * (mk[lift_markers[0]] + mk[lift_markers[1]])
@@ -614,6 +615,11 @@ def _trial_geometry(c3d_path, rest_tol_m=0.002, lift_markers=("RFIN", "LFIN"), f
         "d_at_peak_m": float(bx[i_hi] - ank[0]),
         "lateral_hands_start_m": float(fin[rest, 2].mean() - ank[2]),
         "lateral_hands_end_m": float(fin[end, 2].mean() - ank[2]),
+        # the grip: the finger markers' height at lift-off and at the end, and how far above
+        # the box's centre they hold it (the handles' height over the centre)
+        "h_hands_liftoff_m": float(fin[i_off, 1] - floor_y),
+        "h_hands_end_m": float(fin[end, 1].mean() - floor_y),
+        "hands_above_box_m": float(0.5 * ((fin[i_off, 1] - by[i_off]) + (fin[end, 1].mean() - by[end].mean()))),
         "pitch1_deg": float(np.degrees(box["pitch"].to_numpy()[rest].mean())),
         "pitch2_deg": float(np.degrees(box["pitch"].to_numpy()[end].mean())),
         "T_lift_fingers_s": float(w1 - w0),
@@ -653,7 +659,9 @@ def millard_lift_geometry(data_dir, rest_tol_m=0.002, cutoff_hz=8.0):
     of the excerpt (the subject stands holding the box); *_peak = the highest point.
     h = height above the floor, d = forward distance from the ankle midpoint [m]. The 2-D
     box has no lateral coordinate: lateral_hands_* is the midpoint of the finger markers
-    RFIN/LFIN relative to the ankle midpoint (+ right) [m].
+    RFIN/LFIN relative to the ankle midpoint (+ right) [m]. h_hands_liftoff_m,
+    h_hands_end_m: that midpoint's height at lift-off and at the end; hands_above_box_m:
+    its mean height above the box's centre at those two instants (where the handles are).
 
     Durations [s]: T_lift_fingers_s = the mocap stage's lift window (finger markers
     RFIN/LFIN, mean height after the 8 Hz filter, 5 % to 95 % of their rise:
