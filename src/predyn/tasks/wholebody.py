@@ -785,12 +785,23 @@ def initial_guess(setup):
 def ramped_guess(setup):
     """Control points (n_a, M): the neutral posture plus the case's `initial` ramps (start
     to end value over T) and sin(pi u) bumps, by DOF name pattern, in degrees (m for
-    translations); not clipped."""
+    translations); not clipped. A stride (gait.steps: 2) is built from one step: the ramps
+    and bumps over its first step (start to end value over T/2), the second step that
+    step's mirror (predyn.tasks.wholebody_run.mirror_full), see _stride_values."""
+    gait = getattr(setup, "gait", None) or {}
+    if int(gait.get("steps", 1)) == 2:
+        return _stride_guess(setup)
+    M = setup.layout.n_control
+    return _step_values(setup, np.linspace(0.0, 1.0, M))
+
+
+def _step_values(setup, s):
+    """(n_a, len(s)) values of the neutral posture plus the `initial` ramps and bumps at
+    the normalised times s in [0, 1] of one step (of the case, for a one-step case)."""
     lay, model = setup.layout, setup.model
     names = list(lay.dof_names)
-    M = lay.n_control
-    P = np.tile(np.array([model.joints[model.joint_index(n)].neutral for n in names])[:, None], (1, M))
-    s = np.linspace(0.0, 1.0, M)
+    s = np.asarray(s, float)
+    P = np.tile(np.array([model.joints[model.joint_index(n)].neutral for n in names])[:, None], (1, s.size))
     for kind in ("ramp", "bump"):
         for pattern, v in setup.initial.get(kind, {}).items():
             hits = glob_match(names, [pattern])
@@ -801,6 +812,51 @@ def ramped_guess(setup):
                 shape = (v[0] + (v[1] - v[0]) * s) if kind == "ramp" else v * np.sin(np.pi * s)
                 P[names.index(n)] = P[names.index(n)] + scale * np.asarray(shape)
     return P
+
+
+def _stride_guess(setup):
+    """Control points (n_a, M) of a stride's guess: _stride_values at the spline's Greville
+    abscissae (Schoenberg's shape-preserving approximation: no overshoot past the values,
+    so no control point leaves the joint limits the values keep; q(0) and q(2T) exact)."""
+    return _stride_values(setup, setup.layout.spline.greville)
+
+
+def _stride_values(setup, u):
+    """(n_a, len(u)) guess of a stride at its normalised times u in [0, 1], cyclic like the
+    stride's solution: q(u + 1/2) is q(u) mirrored one step ahead, q(1) is q(0) two step
+    lengths ahead.
+
+    The first step is the one-step guess (_step_values at s = 2u), moved linearly in s onto
+    the mirror of its start at its end, so that the two steps join: a ramp whose end is not
+    the mirror of its start gives way (the stride case's pelvis_tx ramp [-0.3, 0.9] m, over
+    the stride, becomes -0.3 to 0.3 m over the first step). The second step is the first
+    mirrored (predyn.tasks.wholebody_run.mirror_full: sides swapped, symmetry.negate DOFs
+    negated, pelvis_tx one step length ahead), so each knee's bump swings its leg in its
+    own step."""
+    from predyn.tasks.wholebody_run import mirror_full
+
+    model = setup.model
+    all_names = list(model.dof_names)
+    rows = [all_names.index(n) for n in setup.layout.dof_names]
+    neutral = np.array([j.neutral for j in model.joints], float)
+
+    def mirror(v):  # active rows (n_a, k) -> the next step's (frozen DOFs at neutral)
+        full = np.tile(neutral[:, None], (1, v.shape[1]))
+        full[rows] = v
+        return mirror_full(setup, full)[rows]
+
+    ends = _step_values(setup, [0.0, 1.0])
+    gap = mirror(ends[:, :1])[:, 0] - ends[:, 1]  # where the first step must end, less where it does
+
+    def first_step(s):
+        return _step_values(setup, s) + np.outer(gap, s)
+
+    u = np.asarray(u, float)
+    first = u <= 0.5
+    out = np.empty((len(rows), u.size))
+    out[:, first] = first_step(2.0 * u[first])
+    out[:, ~first] = mirror(first_step(2.0 * u[~first] - 1.0))
+    return out
 
 
 def _normative_guess(setup, P, spec):
