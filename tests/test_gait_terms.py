@@ -155,3 +155,28 @@ def test_carried_box_with_handles_above_its_centre():
     t = box.handle_targets([0.3, 0.66, 0.0])
     np.testing.assert_allclose(t["r"], [0.3, 0.66 + h, 0.15])
     np.testing.assert_allclose(t["l"], [0.3, 0.66 + h, -0.15])
+
+
+def test_effort_of_a_joint_group():
+    """joint_torques cost with `dofs`: only those DOFs' torques, normalised by their own
+    limits (an effort per joint group, each with its weight)."""
+    from predyn.predict.terms import JointTorques
+
+    model = load_model(REPO / "config" / "models" / "wholebody.yaml")
+    names = model.dof_names[6:]
+    lim = np.linspace(20.0, 200.0, len(names))
+    ctx = TermContext(model=model, body=None, params=SimpleNamespace(add=lambda *a, **k: None), task={}, path="w.yaml",
+                      actuated_names=names, torque_limits=lim)
+    term = JointTorques.from_spec({"type": "joint_torques", "mode": "cost", "normalise": True, "exponent": 3,
+                                   "dofs": ["hip_adduction_*", "hip_rotation_r"]}, ctx)
+    sel = [names.index(n) for n in ("hip_adduction_r", "hip_rotation_r", "hip_adduction_l")]
+    assert list(term.select) == sorted(sel) and term.labels(3) == [names[k] for k in sorted(sel)]
+    tau = np.arange(1.0, len(names) + 1.0) * 3.0
+    node = SimpleNamespace(tau_active=ca.DM(tau), body=SimpleNamespace(actuated=list(range(len(names)))), param=lambda n: ca.DM(lim))
+    v = np.asarray(ca.DM(term.value([node]))).ravel()
+    norm = np.asarray(term.normaliser()).ravel()
+    k = sorted(sel)
+    np.testing.assert_allclose(norm, lim[k])
+    np.testing.assert_allclose((v / norm) ** 2, np.abs(tau[k] / lim[k]) ** 3, rtol=1e-9)
+    with pytest.raises(ValueError, match="hip_abduction"):
+        JointTorques.from_spec({"type": "joint_torques", "mode": "cost", "normalise": True, "dofs": ["hip_abduction_*"]}, ctx)

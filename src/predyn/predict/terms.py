@@ -124,11 +124,14 @@ class JointTorques(Term):
     kind = "joint_torques"
     schema_props = {"normalise": {"type": "boolean"},
                     "exponent": {"type": "number", "minimum": 2, "maximum": 4,
-                                 "description": "cost: integral of sum |tau / limit|^exponent (2: book eq. 7.26; 3: Ackermann & van den Bogert 2010's cubic)"}}
+                                 "description": "cost: integral of sum |tau / limit|^exponent (2: book eq. 7.26; 3: Ackermann & van den Bogert 2010's cubic)"},
+                    "dofs": {"type": "array", "items": {"type": "string"}, "minItems": 1,
+                             "description": "cost: only these actuated DOFs (name patterns; each must match one): an effort per joint group"}}
     normalise: bool = False
     limits: np.ndarray | None = None
     dof_names: tuple = ()
     exponent: float = 2.0
+    select: tuple | None = None  # cost: indices into the actuated DOFs
 
     @classmethod
     def from_spec(cls, spec, ctx):
@@ -139,8 +142,19 @@ class JointTorques(Term):
         exponent = float(spec.get("exponent", 2.0))
         if exponent != 2.0 and not (spec.get("mode") == "cost" and spec.get("normalise")):
             raise ValueError("exponent other than 2 is for a normalised cost")
+        select = None
+        if "dofs" in spec:
+            if spec.get("mode") != "cost":
+                raise ValueError("dofs (a subset of the actuated DOFs) is for a cost")
+            select = []
+            for pat in spec["dofs"]:
+                hits = [k for k, n in enumerate(ctx.actuated_names) if fnmatch.fnmatch(n, pat)]
+                if not hits:
+                    raise ValueError(f"dofs pattern {pat!r} matches no actuated DOF")
+                select += [k for k in hits if k not in select]
+            select = tuple(sorted(select))
         return cls(**_common(spec), normalise=bool(spec.get("normalise", False)), limits=ctx.torque_limits,
-                   dof_names=tuple(ctx.actuated_names), exponent=exponent)
+                   dof_names=tuple(ctx.actuated_names), exponent=exponent, select=select)
 
     def value(self, nodes):
         d = nodes[0]
@@ -149,18 +163,24 @@ class JointTorques(Term):
         return self._powered(tau, nodes)
 
     def _powered(self, tau, nodes):
-        """For an exponent p != 2 the cost's square of value / limit is |tau / limit|^p:
-        value = limit |tau / limit|^(p/2) (smoothed at 0 by 1e-6 of the limit)."""
-        if self.exponent == 2.0 or self.mode != "cost":
+        """The selected DOFs' torques; for an exponent p != 2 the cost's square of value /
+        limit is |tau / limit|^p: value = limit |tau / limit|^(p/2) (smoothed at 0)."""
+        lim = nodes[0].param("torque_limit") if (self.exponent != 2.0 and self.mode == "cost") else None
+        if self.select is not None:
+            tau = ca.vertcat(*[tau[k] for k in self.select])
+            lim = None if lim is None else ca.vertcat(*[lim[k] for k in self.select])
+        if lim is None:
             return tau
-        lim = nodes[0].param("torque_limit")
         return lim * (((tau / lim) ** 2 + 1e-12) ** (self.exponent / 4.0))
 
     def labels(self, n):
-        return list(self.dof_names) if len(self.dof_names) == n else super().labels(n)
+        names = list(self.dof_names) if self.select is None else [self.dof_names[k] for k in self.select]
+        return names if len(names) == n else super().labels(n)
 
     def normaliser(self):
-        return ca.DM(self.limits) if self.normalise else 1.0
+        if not self.normalise:
+            return 1.0
+        return ca.DM(self.limits if self.select is None else np.asarray(self.limits)[list(self.select)])
 
     def rows(self, nodes):
         # tau / limit in [-1, 1]: the limits are NLP parameters, so the bounds are fixed
