@@ -45,6 +45,9 @@ gait:
 # the body the limits below are for (the model file's); a case with another `body` scales
 # them by mass x stature, the c1 m g h form of Anderson et al. (2007)
 torque_limits_body: {stature_m: 1.75, mass_kg: 78.0}
+# passive joint moments (ligaments, capsules) in the dynamics: effort and torque limits see
+# the active torques (docs/realism.md: little change on this step, J 0.376 -> 0.381)
+passive_moments: {table: config/passive/anderson1999.yaml}
 torque_limits_Nm:
   # hip, knee, ankle: Anderson et al. (2007) peak isometric strength c1 m g h of the
   # 18-25 y male mean (config/strength/anderson2007_table3.csv), larger of the two
@@ -89,6 +92,11 @@ terms:
   # edge they share (the heel edge at toe-off, the ball line at heel-off)
   - {type: zmp_support, mode: path, min_margin_m: 0.01}
   - {type: friction, mode: path, mu: 0.6, min_vertical_bw: 0.0}
+  # the ground's vertical free moment held by torsional friction, |m_y| <= c F_y: without it
+  # the ground pays for any yaw momentum; with it the thorax yaws 6-8 deg instead of 13 and
+  # the arms swing 0.38 m instead of 0.24 m (docs/realism.md). c = 0.01 m: measured free
+  # moments of walking are a few N m (Almosnino et al. 2009, BMC Sports Sci Med Rehabil 1:19)
+  - {type: free_moment, mode: path, max_ratio_m: 0.01}
   - {type: arm_leg_coupling, mode: path}
   - type: self_avoidance
     mode: path

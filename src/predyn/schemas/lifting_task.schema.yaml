@@ -11,6 +11,16 @@ type: object
 required: [task, kind, model, box, feet, duration_s, transcription, terms, cases, torque_limits_Nm]
 additionalProperties: false
 $defs:
+  passive_moments:
+    description: "passive joint moments in the dynamics (predyn.dynamics.passive): the effort and torque limits then see the active torques; null: none"
+    oneOf:
+      - {type: "null"}
+      - type: object
+        required: [table]
+        additionalProperties: false
+        properties:
+          table: {type: string, description: "a passive-moment table (schema passive_moments), relative to the project root"}
+          damping_Nms_per_rad: {type: number, minimum: 0}
   place:
     type: object
     required: [height_m, distance_m]
@@ -96,6 +106,7 @@ properties:
   initial: {$ref: "#/$defs/initial"}
   normalise_objectives: {type: boolean, description: "each cost term divided by its value at the feasible solution (default false)"}
   weights_from: {type: string, description: "a weights table of rule identify (results/identify/<task>/<name>/weights.parquet, relative to the project root): its weights set on the cost terms it names (a term's name, else its type)"}
+  passive_moments: {$ref: "#/$defs/passive_moments"}
   ipopt: {type: object, description: "IPOPT options of both stages (without the ipopt. prefix)"}
   ipopt_feasible: {type: object}
   ipopt_optimal: {type: object}
@@ -129,3 +140,4 @@ properties:
         term_options: {type: object, additionalProperties: {type: object}, description: "term type or name -> fields set over the task's terms"}
         weights: {type: object, additionalProperties: {type: number, minimum: 0}, description: "cost term name -> weight (over the terms' own)"}
         weights_from: {type: string, description: "a weights table of rule identify (results/identify/<task>/<name>/weights.parquet, relative to the project root): its weights set on the cost terms it names (a term's name, else its type)"}
+        passive_moments: {$ref: "#/$defs/passive_moments"}

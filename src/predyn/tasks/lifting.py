@@ -26,11 +26,11 @@ from predyn.predict.carried import CarriedBox
 from predyn.predict.evaluation import Body, Parameters, independent_rows, point_jacobians
 from predyn.predict.terms import TermContext, glob_match, term_from_spec
 from predyn.schemas import read_yaml, validate
-from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, _merge, case_model, load_task_cases, ramped_guess, _neutral_points, _per_dof, _phase, _support,
+from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, _merge, case_model, case_passive, load_task_cases, ramped_guess, _neutral_points, _per_dof, _phase, _support,
                                     assemble_groups, control_point_bounds)
 
 CASE_KEYS = ("freeze", "body", "box", "feet", "duration_s", "transcription", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal",
-             "normalise_objectives", "weights", "term_options", "weights_from")
+             "normalise_objectives", "weights", "term_options", "weights_from", "passive_moments")
 
 
 def load_lifting_task(path):
@@ -151,7 +151,8 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
                                rotational=bool(bx.get("rotational_inertia", False)), handle_height=float(bx.get("handle_height_m", 0.0)))
     positions = {w: _box_position(bx[w], w, path) for w in ("start", "end")}
     load_models = {"box_r": box.hand_load, "box_l": box.hand_load}
-    body = Body(model, dyn, active, model.neutral, params, [ld.name for ld in loads], load_models)
+    body = Body(model, dyn, active, model.neutral, params, [ld.name for ld in loads], load_models,
+                passive=case_passive(case, model, path, root))
     npos = _neutral_points(model, dyn)
 
     feet = case["feet"]
