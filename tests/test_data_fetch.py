@@ -214,6 +214,23 @@ def test_unreachable_mirror_one_line_per_file_and_the_stages_skipped(few_registr
     assert files_under(cache) == []
 
 
+def test_unreachable_mirror_quiet_one_failure_line_for_the_files_not_tried(few_registry, tmp_path):
+    """tools/run.sh fetches with --quiet: the first file's failure names it, its URL and where
+    to put it; the rest, not tried once the host was down, are one line."""
+    port = free_port()  # nothing listens there
+    cache = tmp_path / "cache"
+    url = f"http://127.0.0.1:{port}"
+    proc = run_cli(["fetch", "--quiet", "--registry", str(few_registry)],
+                   {"PREDYN_DATA_DIR": str(cache), "PREDYN_DATA_MIRROR": url})
+    assert proc.returncode == 1
+    failed = [ln for ln in proc.stderr.splitlines() if "FAILED" in ln]
+    assert len(failed) == 2, proc.stderr
+    assert f"FAILED {FEW[0]}: unreachable (ConnectionError); from {url}/{FEW[0]}; put a copy (sha256 " in failed[0]
+    assert f"FAILED 3 more files not tried (127.0.0.1:{port} unreachable): put copies by hand under {cache}/" in failed[1]
+    assert len([ln for ln in proc.stderr.splitlines() if ln.startswith("[predyn] data: 4 of 4 files")]) == 1
+    assert files_under(cache) == []
+
+
 def test_local_folder_mirror_and_check(tmp_path):
     if not SHARED.is_dir():
         pytest.skip(f"no shared data at {SHARED}")

@@ -34,7 +34,9 @@ def main(argv=None) -> int:
         p.add_argument("--registry", help="registry file (default data/registry.yaml of the repository)")
         if name == "fetch":
             p.add_argument("--mirror", help="base URL or folder in the data layout (default $PREDYN_DATA_MIRROR)")
-            p.add_argument("--quiet", action="store_true", help="no line for files already present")
+            p.add_argument("--quiet", action="store_true",
+                           help="no line for files already present; files not tried after their host was "
+                                "found unreachable in one line, not one each")
     sub.add_parser("path")
     a = ap.parse_args(argv)
     if a.cmd == "path":
@@ -55,14 +57,24 @@ def main(argv=None) -> int:
     print(f"{TAG} {len(entries)} files into {root} from "
           f"{'mirror ' + mirror if mirror else 'their sources (data/registry.yaml)'}", file=err)
 
+    not_tried = {}  # --quiet: host -> files not tried once it was found unreachable
+
     def progress(r, k, n):
         if r.state == "present" and a.quiet:
+            return
+        if a.quiet and r.state == "failed" and f"{r.entry.path}: not tried (" in r.message:
+            host = r.message.split(": not tried (", 1)[1].split(" unreachable)", 1)[0]
+            not_tried.setdefault(host, []).append(r.entry.path)
             return
         line = f"{TAG} [{k:>2}/{n}] {r.entry.path}: "
         line += {"present": "present, verified", "fetched": f"fetched, verified ({r.entry.size} B)"}.get(r.state, "")
         print(r.message and f"{TAG} [{k:>2}/{n}] FAILED {r.message}" or line, file=err, flush=True)
 
     results = fetch(root, mirror, entries, progress)
+    for host, paths in not_tried.items():
+        print(f"{TAG} FAILED {len(paths)} more files not tried ({host} unreachable): put copies by hand under "
+              f"{root}/ at their paths, sha256 in data/registry.yaml (`python -m predyn.data fetch` names each)",
+              file=err)
     absent = [r.entry for r in results if not r.ok]
     fetched = sum(r.state == "fetched" for r in results)
     print(f"{TAG} {fetched} fetched, {sum(r.state == 'present' for r in results)} already present, "
