@@ -108,6 +108,9 @@ def run_variant(name, fn, case, trials):
     for k in TRIALS:
         out = vl.run(pred, {k: trials[k]}, setup.model, title=f"{name} vs {k}", log=open("/dev/null", "w"))
         det, curves = out["determinants"], out["curves"]
+        pd.DataFrame({"pct": curves["pct"], **{f"pred:{q}": v for q, v in curves["predicted"].items()},
+                      **{f"{k}:{q}": v for q, v in curves["trials"][k].items()}}).to_parquet(
+            REPO / "results" / "benchmarks" / f"lifting_ablation_curves_{name}_{k}.parquet")
         for r in det.itertuples(index=False):
             q = r.determinant
             pc, tc = curves["predicted"].get(q), curves["trials"][k].get(q)

@@ -115,7 +115,7 @@ VARIANTS = {
 }
 
 
-def run_variant(name, fn, case, data_dir):
+def run_variant(name, fn, case, data_dir, seed=None):
     base = yaml.safe_load((REPO / "config" / "tasks" / "walking.yaml").read_text())
     d = fn(copy.deepcopy(base))
     with tempfile.TemporaryDirectory() as tmp:
@@ -124,7 +124,15 @@ def run_variant(name, fn, case, data_dir):
         task = load_wholebody_task(path)
         t0 = time.perf_counter()
         setup = build_wholebody_case(task, case, root=REPO, data_dir=data_dir)
-        stages = dict(solve_stages(setup))
+        start = None
+        if seed is not None:
+            # another start: the task's guess with every control point moved by N(0, 0.1)
+            # (rad or m), fixed seed
+            from predyn.tasks.wholebody import initial_guess
+
+            P = initial_guess(setup)["P"]
+            start = {"P": P + 0.1 * np.random.default_rng(seed).standard_normal(P.shape)}
+        stages = dict(solve_stages(setup, start=start))
         wall = time.perf_counter() - t0
     opt = stages["optimal"]
     ev = evaluate_grid(setup, opt["x"], opt["p"], 101)
@@ -167,13 +175,16 @@ def main():
     ap.add_argument("--variants", default="default")
     ap.add_argument("--case", default="step")
     ap.add_argument("--data-dir", default=str(REPO.parent / "shared" / "data"))
+    ap.add_argument("--starts", type=int, default=1, help="starts per variant: the task's guess, then perturbed ones (seeds 1..)")
     ap.add_argument("--out", default=str(REPO / "results" / "benchmarks" / "walking_ablation.parquet"))
     args = ap.parse_args()
     rows, ref = [], {}
     out = Path(args.out)
-    for name in args.variants.split(","):
+    runs = [(v, s) for v in args.variants.split(",") for s in [None, *range(1, args.starts)]]
+    for variant, seed in runs:
+        name = variant if seed is None else f"{variant}@start{seed}"
         print(f"[ablate] {name}: building and solving", flush=True)
-        row, ref, curves = run_variant(name, VARIANTS[name], args.case, args.data_dir)
+        row, ref, curves = run_variant(name, VARIANTS[variant], args.case, args.data_dir, seed)
         row.pop("_profiles").to_parquet(out.with_name(f"{out.stem}_profiles_{name}.parquet"))
         rows.append(row)
         out.parent.mkdir(parents=True, exist_ok=True)
