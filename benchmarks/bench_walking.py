@@ -12,6 +12,13 @@ Variants (over the task file's settings):
   compiled          node Jacobians and Hessians compiled with tcc
   constraint_grid   torque limits, ZMP and friction on the constraint grid, 2 Gauss points
   mumps_default_order  MUMPS's own choice of ordering instead of METIS
+  hessian_ad        the node Hessians by AD of the whole node function (the engine before
+                    issue 19) instead of the chain rule through the inverse dynamics
+Compiled variants run twice: into an empty node-function cache (cache = cold) and from
+it (warm). Timing columns: graph_s (model, dynamics, node graphs), build_derive_s (AD of
+the node functions), build_compile_s; per stage t_<function>_s (CPU s in f, g, grad_f,
+jac_g, hess_l), n_<function> (calls), linsys_s (IPOPT's linear-solver CPU s: symbolic and
+numeric factorization and back solves, from print_timing_statistics), solve_cpu_s.
 The old MX/SX `Problem` path (expanded SX, MX autodiff) is not run: at walking size its
 build was killed at 16 GB after 209 s (PERFORMANCE.md, walking-size proxy).
 Prints a table and writes results/benchmarks/walking.parquet (one row per case and
@@ -21,6 +28,7 @@ variant; wall_s = build + both solves, one process, OPENBLAS_NUM_THREADS=1 recom
 import argparse
 import os
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -31,6 +39,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
 from predyn.io import write_table  # noqa: E402
+from predyn.predict.assembled import AssembledNLP  # noqa: E402
 from predyn.tasks.wholebody import build_wholebody_case, load_wholebody_task  # noqa: E402
 from predyn.tasks.wholebody_run import evaluate_grid, solve_stages, zmp_checks  # noqa: E402
 
@@ -46,7 +55,44 @@ VARIANTS = {
     # between them
     "constraint_grid": {"transcription": {"dynamic_constraints": "grid", "gauss": 2}},
     "mumps_default_order": {"ipopt": {"mumps_pivot_order": 7}},  # MUMPS chooses its ordering
+    # the Lagrangian Hessian by AD of each whole node function (before issue 19) instead of
+    # the chain rule through the inverse dynamics
+    "hessian_ad": {"transcription": {"hessian": "ad"}},
 }
+
+
+STAGE_KEYS = ("solve_cpu_s", "t_f_s", "t_g_s", "t_grad_f_s", "t_jac_g_s", "t_hess_l_s", "t_functions_s", "n_f", "n_g", "n_grad_f",
+              "n_jac_g", "n_hess_l", "linsys_s", "linsys_factor_s", "linsys_backsolve_s", "ipopt_wo_functions_s")
+BUILD_KEYS = ("nodes_s", "hessian_s", "nlpsol_s", "derive_s", "compile_s", "compiled", "cache_hits")
+
+
+def run_once(task, case, variant, data_dir, cache):
+    """One build and both stages; `cache`: "cold" (an empty node-function cache), "warm"
+    (the one the cold run filled) or "" (the environment's)."""
+    t0, c0 = time.perf_counter(), time.process_time()
+    setup = build_wholebody_case(task, case, root=REPO, overrides=VARIANTS[variant], data_dir=data_dir)
+    build_cpu = time.process_time() - c0
+    stages = solve_stages(setup)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    st = dict(stages)
+    # the answer's check on the output grid (not timed): ZMP inside its polygon
+    zmp = zmp_checks(evaluate_grid(setup, st["optimal"]["x"], st["optimal"]["p"], 101))
+    nt = setup.nlp.timing
+    row = {"case": case, "variant": variant, "cache": cache, "n_variables": setup.nlp.n_variables,
+           "n_constraints": setup.nlp.n_constraints, "build_s": setup.build_s, "build_cpu_s": build_cpu,
+           # the model, its dynamics and the node groups' SX graphs (before the NLP's own build)
+           "graph_s": setup.build_s - setup.nlp.build_s, **{f"build_{k}": nt.get(k, 0.0) for k in BUILD_KEYS},
+           "solve_s": st["feasible"]["solve_s"] + st["optimal"]["solve_s"],
+           "feasible_solve_s": st["feasible"]["solve_s"], "optimal_solve_s": st["optimal"]["solve_s"],
+           "iterations": st["feasible"]["iterations"] + st["optimal"]["iterations"],
+           "feasible_iterations": st["feasible"]["iterations"], "optimal_iterations": st["optimal"]["iterations"],
+           "status": st["optimal"]["status"], "feasible_status": st["feasible"]["status"],
+           "objective": st["optimal"]["objective"], "wall_s": wall, "cpu_s": cpu,
+           "zmp_inside_share": zmp["zmp_inside_share"], "max_violation": st["optimal"]["max_violation"]}
+    for stage in ("feasible", "optimal"):
+        tm = st[stage].get("timing", {})
+        row.update({f"{stage}_{k}": tm.get(k, np.nan) for k in STAGE_KEYS})
+    return row
 
 
 def main():
@@ -56,41 +102,51 @@ def main():
     ap.add_argument("--variants", default=",".join(VARIANTS))
     ap.add_argument("--repeats", type=int, default=1)
     ap.add_argument("--data-dir", default=str(REPO.parent / "shared" / "data"))
+    ap.add_argument("--no-ipopt-timing", action="store_true", help="without IPOPT's timing statistics (linear-solver time)")
+    ap.add_argument("--output", default=str(REPO / "results" / "benchmarks" / "walking.parquet"))
     args = ap.parse_args()
+    AssembledNLP.ipopt_timing = not args.no_ipopt_timing
     task = load_wholebody_task(args.task)
     data_dir = args.data_dir if Path(args.data_dir).is_dir() else None
     rows = []
+    env_cache = os.environ.get("PREDYN_CACHE_DIR")
     for case in args.cases.split(","):
-        for variant in args.variants.split(","):
-            for rep in range(args.repeats):
-                t0 = time.perf_counter()
-                setup = build_wholebody_case(task, case, root=REPO, overrides=VARIANTS[variant], data_dir=data_dir)
-                stages = solve_stages(setup)
-                wall = time.perf_counter() - t0
-                st = dict(stages)
-                # the answer's check on the output grid (not timed): ZMP inside its polygon
-                zmp = zmp_checks(evaluate_grid(setup, st["optimal"]["x"], st["optimal"]["p"], 101))
-                row = {"case": case, "variant": variant, "repeat": rep, "n_variables": setup.nlp.n_variables,
-                       "n_constraints": setup.nlp.n_constraints, "build_s": setup.build_s,
-                       "solve_s": st["feasible"]["solve_s"] + st["optimal"]["solve_s"],
-                       "feasible_solve_s": st["feasible"]["solve_s"], "optimal_solve_s": st["optimal"]["solve_s"],
-                       "iterations": st["feasible"]["iterations"] + st["optimal"]["iterations"],
-                       "feasible_iterations": st["feasible"]["iterations"], "optimal_iterations": st["optimal"]["iterations"],
-                       "status": st["optimal"]["status"], "feasible_status": st["feasible"]["status"],
-                       "objective": st["optimal"]["objective"], "wall_s": wall,
-                       "zmp_inside_share": zmp["zmp_inside_share"]}
-                rows.append(row)
-                print(f"{case:10} {variant:17} {row['n_variables']:5d} var {row['n_constraints']:5d} con  build {row['build_s']:6.1f} s  "
-                      f"solve {row['solve_s']:6.1f} s ({row['feasible_iterations']}+{row['optimal_iterations']} it)  "
-                      f"wall {wall:6.1f} s  J {row['objective']:.4g}  ZMP inside {row['zmp_inside_share']:.0%}  {row['status']}", flush=True)
+        for rep in range(args.repeats):
+            for variant in args.variants.split(","):  # variants interleaved within a repeat
+                compiled = VARIANTS[variant].get("transcription", {}).get("compile", "none") != "none"
+                with tempfile.TemporaryDirectory(prefix="predyn_bench_cache_") as tmp:
+                    # compiled variants: a cold build into an empty cache, then a warm one from it
+                    for cache in (("cold", "warm") if compiled else ("",)):
+                        os.environ["PREDYN_CACHE_DIR"] = tmp
+                        try:
+                            row = run_once(task, case, variant, data_dir, cache)
+                        finally:
+                            if env_cache is None:
+                                os.environ.pop("PREDYN_CACHE_DIR", None)
+                            else:
+                                os.environ["PREDYN_CACHE_DIR"] = env_cache
+                        row["repeat"] = rep
+                        rows.append(row)
+                        label = f"{variant}{'/' + cache if cache else ''}"
+                        print(f"{case:8} {label:24} build {row['build_s']:5.1f} s (graph {row['graph_s']:.1f}, derive {row['build_derive_s']:.1f}, "
+                              f"compile {row['build_compile_s']:.1f}, hits {row['build_cache_hits']})  solve {row['solve_s']:5.1f} s "
+                              f"({row['feasible_iterations']}+{row['optimal_iterations']} it; opt: hess {row['optimal_t_hess_l_s']:.1f}, "
+                              f"jac {row['optimal_t_jac_g_s']:.1f}, linsys {row['optimal_linsys_s']:.1f} s)  wall {row['wall_s']:5.1f} s  "
+                              f"cpu {row['cpu_s']:5.1f} s  J {row['objective']:.10g}  ZMP in {row['zmp_inside_share']:.0%}  {row['status']}", flush=True)
     df = pd.DataFrame(rows)
-    med = df.groupby(["case", "variant"], sort=False).median(numeric_only=True).reset_index()
-    base = med[med.variant == "default"].set_index("case")["wall_s"]
-    med["wall_ratio_to_default"] = [w / base.get(c, np.nan) for c, w in zip(med["case"], med["wall_s"])]
-    print(med[["case", "variant", "build_s", "solve_s", "iterations", "wall_s", "wall_ratio_to_default", "zmp_inside_share"]].to_string(index=False))
-    out = REPO / "results" / "benchmarks" / "walking.parquet"
+    med = df.groupby(["case", "variant", "cache"], sort=False).median(numeric_only=True).reset_index()
+    base = med[med.variant == "default"].set_index("case")
+    for col in ("wall_s", "cpu_s"):
+        med[f"{col[:-2]}_ratio_to_default"] = [v / base[col].get(c, np.nan) for c, v in zip(med["case"], med[col])]
+    med["objective_rel_to_default"] = [v / base["objective"].get(c, np.nan) - 1.0 for c, v in zip(med["case"], med["objective"])]
+    pd.set_option("display.width", 250)
+    cols = ["case", "variant", "cache", "build_s", "graph_s", "build_derive_s", "build_compile_s", "solve_s", "feasible_iterations",
+            "optimal_iterations", "optimal_t_hess_l_s", "optimal_t_jac_g_s", "optimal_linsys_s", "wall_s", "cpu_s", "wall_ratio_to_default",
+            "cpu_ratio_to_default", "objective", "objective_rel_to_default", "zmp_inside_share"]
+    print(med[cols].to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    out = Path(args.output)
     out.parent.mkdir(parents=True, exist_ok=True)
-    units = {"build_s": "s", "solve_s": "s", "feasible_solve_s": "s", "optimal_solve_s": "s", "wall_s": "s", "objective": "s", "zmp_inside_share": ""}
+    units = {c: ("s" if c.endswith("_s") else "") for c in df.columns}
     write_table(out, df, units, {"benchmark": "walking", "cpu_count": os.cpu_count(), "openblas_threads": os.environ.get("OPENBLAS_NUM_THREADS", "")})
     print(f"wrote {out}")
 

@@ -15,7 +15,7 @@ from predyn.predict.assembled import AssembledNLP, Layout, NodeGroup
 from conftest import MODELS
 
 
-def _problem(T=0.8, compiler="none"):
+def _problem(T=0.8, compiler="none", split=False, hessian="split"):
     m = load_model(MODELS / "arm2.yaml")
     dyn = Dynamics(m)
     lay = Layout(tuple(m.dof_names), 6, T, aux_names=("s",))
@@ -29,11 +29,16 @@ def _problem(T=0.8, compiler="none"):
     a, b = ypair[0:n], ypair[3 * n : 4 * n]
     pair = ca.Function("pair", [ypair, p], [ca.vertcat(b - a - 1.0, ypair[3 * n + n : 3 * n + 2 * n]), ca.SX(0)])
     u = np.linspace(0.0, 1.0, 7)[:, None]
+    split_fns = {}
+    if split:  # the same node through its inverse dynamics z = tau: path(y, p) = outer(y, inner(y, p), p)
+        z = ca.SX.sym("z", n)
+        split_fns = {"inner": ca.Function("tau", [y, p], [tau]),
+                     "outer": ca.Function("path_outer", [y, z, p], [ca.vertcat(z / 10.0, ca.sin(q[0]) * q[1] * s), p[0] * ca.sumsqr(z) + p[1] * s**2])}
     groups = [
-        NodeGroup("path", u, path, -np.ones(3), np.ones(3), np.ones(3), np.full(7, T / 7)),
+        NodeGroup("path", u, path, -np.ones(3), np.ones(3), np.ones(3), np.full(7, T / 7), **split_fns),
         NodeGroup("pair", np.array([[0.0, 1.0]]), pair, np.zeros(4), np.zeros(4), np.ones(4), np.zeros(1)),
     ]
-    nlp = AssembledNLP(lay, groups, 2, -np.full(lay.n_x, 5.0), np.full(lay.n_x, 5.0), compiler=compiler)
+    nlp = AssembledNLP(lay, groups, 2, -np.full(lay.n_x, 5.0), np.full(lay.n_x, 5.0), compiler=compiler, hessian=hessian)
     return m, lay, nlp
 
 
@@ -71,6 +76,30 @@ def test_assembled_derivatives_match_casadi_ad_and_finite_differences():
         np.testing.assert_allclose(jg, fd_jac, rtol=1e-6, atol=1e-6)
 
 
+@pytest.mark.parametrize("compiler", ["none", pytest.param("tcc", marks=pytest.mark.skipif(__import__("shutil").which("tcc") is None, reason="no tcc"))])
+def test_split_hessian_equals_ad_of_the_node(compiler, monkeypatch):
+    """The Lagrangian Hessian by the chain rule through the inverse dynamics (NodeGroup
+    outer/inner) equals AD of the whole node function (hessian='ad') and CasADi's AD of
+    the NLP's f and g; the split's functions are derived once and shared."""
+    from predyn.predict import assembled
+
+    if compiler == "tcc":
+        monkeypatch.setattr(assembled.NativeFunctions, "MIN_INSTRUCTIONS", 0)
+    _, lay, split = _problem(split=True, compiler=compiler)
+    _, _, ad = _problem(split=True, hessian="ad")
+    x, p = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", 2)
+    lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", split.n_constraints)
+    f, g = split.fg(x, p)
+    oracle = ca.Function("h", [x, p, lf, lg], [ca.triu(ca.hessian(lf * f + ca.dot(lg, g), x)[0])])
+    rng = np.random.default_rng(5)
+    for _ in range(3):
+        args = (rng.uniform(-1, 1, lay.n_x), rng.uniform(0.5, 2.0, 2), 0.7, rng.standard_normal(split.n_constraints))
+        hs, ha, ho = (np.asarray(ca.densify(fn(*args))) for fn in (split._hessian(), ad._hessian(), oracle))
+        scale = np.abs(ho).max()
+        np.testing.assert_allclose(hs, ho, rtol=0, atol=1e-13 * scale)
+        np.testing.assert_allclose(ha, ho, rtol=0, atol=1e-13 * scale)
+
+
 def test_node_matrix_gives_spline_states():
     _, lay, _ = _problem()
     rng = np.random.default_rng(2)
@@ -96,7 +125,16 @@ def test_solve_reaches_the_pair_condition():
     assert r["max_violation"] < 1e-7
 
 
-@pytest.mark.skipif(__import__("shutil").which("tcc") is None, reason="tcc not on PATH (Debian package tcc)")
+@pytest.fixture(autouse=True)
+def _private_node_cache(tmp_path, monkeypatch):
+    """Compiled node functions go to a cache of the test's own, not the checkout's."""
+    monkeypatch.setenv("PREDYN_CACHE_DIR", str(tmp_path / "cache"))
+
+
+needs_tcc = pytest.mark.skipif(__import__("shutil").which("tcc") is None, reason="tcc not on PATH (Debian package tcc)")
+
+
+@needs_tcc
 def test_compiled_node_functions_give_the_virtual_machines_numbers(monkeypatch):
     """With the node functions compiled by tcc (every one: thresholds lowered), f, g and
     the assembled derivatives equal those of CasADi's virtual machine."""
@@ -128,3 +166,111 @@ def test_compiler_option_is_checked(monkeypatch):
     assert assembled.NativeFunctions("auto").compiler is None  # falls back to the virtual machine
     with pytest.raises(RuntimeError, match="tcc"):
         assembled.NativeFunctions("tcc")
+
+
+@needs_tcc
+@pytest.mark.parametrize("persistent", [True, False])
+def test_node_cache_second_build_compiles_nothing(monkeypatch, tmp_path, persistent):
+    """A second build of the same problem loads every compiled node function from the
+    persistent cache without deriving or compiling it, with the same numbers; another
+    problem (other node functions) gets entries of its own; with the cache off
+    (PREDYN_CACHE_DIR=off) every build compiles into a private directory."""
+    from predyn.predict import assembled
+
+    monkeypatch.setattr(assembled.NativeFunctions, "MIN_INSTRUCTIONS", 0)
+    monkeypatch.setattr(assembled.NativeFunctions, "MIN_NODES", 1)
+    if not persistent:
+        monkeypatch.setenv("PREDYN_CACHE_DIR", "off")
+    _, lay, cold = _problem(compiler="tcc")
+    cold._hessian()
+    _, _, warm = _problem(compiler="tcc")
+    warm._hessian()
+    assert cold._native.compiled == warm._native.compiled == 5
+    if persistent:
+        assert cold._native.cache_hits == 0 and warm._native.cache_hits == 5
+        assert warm._native.derive_s == 0.0 and warm._native.compile_s < cold._native.compile_s
+        assert len(list((tmp_path / "cache" / "node_functions").glob("*.so"))) == 5
+        _, _, other = _problem(T=0.9, compiler="tcc")  # T enters the node matrices only: same node functions
+        assert other._native.cache_hits == 5
+    else:
+        assert warm._native.cache_hits == 0 and not (tmp_path / "cache").exists()
+    rng = np.random.default_rng(3)
+    xv, pv = rng.uniform(-1, 1, lay.n_x), rng.uniform(0.5, 2.0, 2)
+    lgv = rng.standard_normal(cold.n_constraints)
+    for name in ("grad_f", "jac_g"):
+        for a, b in zip(cold.derivatives[name](xv, pv), warm.derivatives[name](xv, pv)):
+            np.testing.assert_array_equal(np.asarray(ca.densify(b)), np.asarray(ca.densify(a)))
+    np.testing.assert_array_equal(np.asarray(ca.densify(cold._hessian()(xv, pv, 0.7, lgv))),
+                                  np.asarray(ca.densify(warm._hessian()(xv, pv, 0.7, lgv))))
+
+
+@needs_tcc
+def test_node_cache_key_follows_function_recipe_and_compiler():
+    from predyn.predict.node_cache import derived_key
+
+    y = ca.SX.sym("y", 2)
+    f1 = ca.Function("f", [y], [ca.sin(y[0]) * y[1]])
+    f2 = ca.Function("f", [y], [ca.cos(y[0]) * y[1]])
+    k = derived_key(f1, "f_hess", "exact", "tcc")
+    assert k == derived_key(ca.Function("f", [y], [ca.sin(y[0]) * y[1]]), "f_hess", "exact", "tcc")
+    assert len({k, derived_key(f2, "f_hess", "exact", "tcc"), derived_key(f1, "f_hess", "gauss_newton", "tcc"),
+                derived_key(f1, "f_jac", "exact", "tcc"), derived_key(f1, "f_hess", "exact", "tcc", ("-O1",))}) == 5
+
+
+def test_node_cache_directory(monkeypatch, tmp_path):
+    from predyn.predict.cache import nlp_cache
+    from predyn.predict.node_cache import cache_root
+
+    monkeypatch.setenv("PREDYN_CACHE_DIR", str(tmp_path))
+    assert cache_root() == tmp_path / "node_functions"
+    for off in ("", "off", "none", "0"):
+        monkeypatch.setenv("PREDYN_CACHE_DIR", off)
+        assert cache_root() is None
+    monkeypatch.delenv("PREDYN_CACHE_DIR")
+    with nlp_cache(tmp_path / "nlp"):
+        assert cache_root() == tmp_path / "nlp" / "node_functions"
+    root = cache_root()  # a source checkout: its git-ignored .cache/
+    assert root.parts[-3:] == (".cache", "predyn", "node_functions")
+
+
+@pytest.mark.slow
+def test_walking_split_nodes_compose_and_match_ad():
+    """Walking's dynamics nodes: outer(y, inner(y, p), p) = the node function, and the
+    split Hessian of a group equals AD of its node function (a rear-foot quadrature group
+    at a random point with random multipliers)."""
+    from pathlib import Path
+
+    from predyn.tasks.wholebody import build_wholebody_case, load_wholebody_task
+
+    root = Path(__file__).resolve().parents[1]
+    setup = build_wholebody_case(load_wholebody_task(root / "config" / "tasks" / "walking.yaml"), "step", root=root)
+    nlp = setup.nlp
+    split = [g for g in nlp.groups if g.outer is not None]
+    assert any(g.name.startswith("dynamics_") for g in split)
+    assert all(g.inner.size1_out(0) == setup.model.ndof * g.times.shape[1] for g in split)
+    rng = np.random.default_rng(7)
+    x = setup.layout.pack(setup.initial_guess()) + 0.01 * rng.standard_normal(setup.layout.n_x)
+    p = setup.params.pack({"objective_weight": 1.0})
+    for grp in split:
+        A = nlp.A[nlp.groups.index(grp)]
+        yv = np.asarray(A @ x)[: grp.function.size1_in(0)]
+        ref = grp.function(yv, p)
+        out = grp.outer(yv, grp.inner(yv, p), p)
+        for a, b in zip(ref[:2], out[:2]):
+            np.testing.assert_allclose(np.asarray(b), np.asarray(a), rtol=1e-12, atol=1e-12)
+    grp = next(g for g in split if g.name == "dynamics_rear_foot")
+    n_y = grp.function.size1_in(0)
+    y, ps, sig, lam = ca.SX.sym("y", n_y), ca.SX.sym("p", nlp.n_p), ca.SX.sym("s"), ca.SX.sym("l", grp.n_g)
+    g1, c1 = grp.function(y, ps)[:2]
+    ad = ca.Function("h", [y, ps, sig, lam], [ca.hessian(sig * c1 + ca.dot(lam, g1), y)[0]])
+    Y = ca.MX.sym("Y", n_y, grp.n)
+    P = ca.repmat(ca.MX(ca.DM(p)), 1, grp.n)
+    S, L = ca.MX.sym("S", 1, grp.n), ca.MX.sym("L", grp.n_g, grp.n)
+    fs = ca.Function("hs", [Y, S, L], [nlp._split_hessian(grp, Y, P, S, L)])
+    Yv = np.asarray(nlp.A[nlp.groups.index(grp)] @ x).reshape(grp.n, n_y).T
+    Sv, Lv = rng.uniform(0.5, 1.0, (1, grp.n)), rng.standard_normal((grp.n_g, grp.n))
+    hs = np.asarray(ca.densify(fs(Yv, Sv, Lv)))
+    for k in range(grp.n):
+        blk = hs[k * n_y : (k + 1) * n_y, k * n_y : (k + 1) * n_y]
+        ref = np.asarray(ca.densify(ad(Yv[:, k], p, Sv[0, k], Lv[:, k])))
+        np.testing.assert_allclose(blk, ref, rtol=0, atol=1e-11 * np.abs(ref).max())

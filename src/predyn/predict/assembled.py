@@ -57,6 +57,11 @@ class NodeGroup:
     scale: np.ndarray
     weights: np.ndarray
     labels: list = field(default_factory=list)
+    # optional split through the inverse dynamics: function(y, p) = outer(y, inner(y, p), p)
+    # with inner (y, p) -> z the node's tau_raw and outer (y, z, p) -> (g, c[, r]); the
+    # Lagrangian Hessian is then assembled by the chain rule through z (AssembledNLP)
+    outer: ca.Function | None = None
+    inner: ca.Function | None = None
 
     def __post_init__(self):
         if not self.labels:
@@ -140,20 +145,24 @@ def _blockdiag(mat, n_cols, n):
 
 
 class NativeFunctions:
-    """Node groups' Jacobian and Hessian functions as compiled code: tcc compiles a
-    whole-body node's Hessian (600k instructions; 1.6 s of code generation before) in
+    """Node groups' gradient, Jacobian and Hessian functions as compiled code: tcc compiles
+    a whole-body node's Hessian (600k instructions; 1.6 s of code generation before) in
     0.3-0.5 s into code that evaluates it 2.2x faster than CasADi's virtual machine
     (measured, lifting path node: 2.7 vs 5.9 ms; gcc -O0 took 51 s for 2.3 ms). It
     performs the same operations in the same order (tests/test_assembled.py).
     compiler: "auto" (tcc if on PATH, else the virtual machine), "tcc", or "none".
-    Libraries go to the active NLP cache's directory (reused across processes) or to a
-    temporary one."""
+
+    Libraries go to the persistent node-function cache (predyn.predict.node_cache: keyed by
+    the group's own function, so a hit skips deriving the function as well as compiling
+    it), or, with that cache off (PREDYN_CACHE_DIR=off), to a temporary directory."""
 
     # compiling costs about 3 us per instruction (code generation, mostly) and saves about
     # 5 ns per instruction and evaluation: worth it for large functions of groups with
-    # several nodes (a one-node Hessian: 2 s to compile, 1 s saved over 300 iterations)
+    # several nodes (a one-node Hessian: 2 s to compile, 1 s saved over 300 iterations).
+    # With the persistent cache the compile is paid once: every large function is compiled
     MIN_INSTRUCTIONS = 20000
     MIN_NODES = 4
+    FLAGS = ()
 
     def __init__(self, compiler="none"):
         import shutil
@@ -165,47 +174,135 @@ class NativeFunctions:
             raise RuntimeError("compiler 'tcc' requested but not on PATH (Debian package tcc)")
         self.compiler = "tcc" if compiler in ("auto", "tcc") and found else None
         self._dir = None
-        self.compiled, self.compile_s = 0, 0.0
+        self._persistent = None
+        self.compiled, self.compile_s, self.cache_hits, self.derive_s = 0, 0.0, 0, 0.0
+        self._memo = {}
 
     def directory(self):
         if self._dir is None:
             import tempfile
 
-            from predyn.predict.cache import active_cache
+            from predyn.predict.node_cache import cache_root
 
-            cache = active_cache()
-            if cache is not None:
-                self._dir = Path(cache.dir) / "node_functions"
+            root = cache_root()
+            self._persistent = root is not None
+            if root is not None:
+                self._dir = root
             else:
                 self._tmp = tempfile.TemporaryDirectory(prefix="predyn_nodes_")
                 self._dir = Path(self._tmp.name)
         return self._dir
 
-    def __call__(self, fun, n_nodes):
-        """`fun`, compiled when it is large and evaluated at `n_nodes` nodes per call."""
-        if self.compiler is None or n_nodes < self.MIN_NODES or fun.n_instructions() < self.MIN_INSTRUCTIONS:
-            return fun
-        from predyn.dynamics.compiled import compile_function
+    def derived(self, name, source, build, n_nodes, recipe=""):
+        """The function `build()` derives from the group function `source` (named `name`,
+        evaluated at `n_nodes` nodes per call): compiled when it is large (loaded from the
+        persistent cache without calling `build` when an entry exists), else as built."""
+        import hashlib
 
-        t0 = time.perf_counter()
-        # in the NLP cache's directory keyed by the function's hash (reused across
-        # processes); in a private one by a counter
+        memo = (name, recipe, hashlib.sha256(source.serialize().encode()).hexdigest())
+        if memo not in self._memo:  # a function shared by groups (the inverse dynamics) once
+            self._memo[memo] = self._derived(name, source, build, n_nodes, recipe)
+        return self._memo[memo]
+
+    def _derived(self, name, source, build, n_nodes, recipe):
+        if self.compiler is None:
+            return self._build(build)
+        from predyn.dynamics.compiled import compile_function
+        from predyn.predict.node_cache import derived_key
+
         d = self.directory()
-        private = getattr(self, "_tmp", None) is not None
-        out = compile_function(fun, d, compiler=self.compiler, flags=(), key=str(self.compiled) if private else None)
+        if not self._persistent:  # private directory: compile only what pays back in one run
+            fun = self._build(build)
+            if n_nodes < self.MIN_NODES or fun.n_instructions() < self.MIN_INSTRUCTIONS:
+                return fun
+            t0 = time.perf_counter()
+            out = compile_function(fun, d, compiler=self.compiler, flags=self.FLAGS, key=str(self.compiled))
+            self.compiled += 1
+            self.compile_s += time.perf_counter() - t0
+            return out
+        key = derived_key(source, name, recipe, self.compiler, self.FLAGS, deriver=__file__)
+        lib = d / f"{name}_{key}.so"
+        if lib.is_file():
+            try:
+                out = ca.external(name, str(lib))
+                self.compiled += 1
+                self.cache_hits += 1
+                return out
+            except Exception:  # damaged entry (a truncated file): rebuilt below
+                lib.unlink(missing_ok=True)
+        fun = self._build(build)
+        if fun.n_instructions() < self.MIN_INSTRUCTIONS:
+            return fun
+        t0 = time.perf_counter()
+        try:
+            out = compile_function(fun, d, compiler=self.compiler, flags=self.FLAGS, key=key)
+        except (OSError, RuntimeError):  # an unwritable cache: the virtual machine, same numbers
+            return fun
+        finally:
+            self.compile_s += time.perf_counter() - t0
         self.compiled += 1
-        self.compile_s += time.perf_counter() - t0
         return out
+
+    def _build(self, build):
+        t0 = time.perf_counter()
+        fun = build()
+        self.derive_s += time.perf_counter() - t0
+        return fun
+
+
+_IPOPT_TIMERS = {  # IPOPT's timing statistics (CPU s) kept by solve_timing
+    "LinearSystemSymbolicFactorization": "linsys_symbolic_s",
+    "LinearSystemFactorization": "linsys_factor_s",
+    "LinearSystemBackSolve": "linsys_backsolve_s",
+    "PDSystemSolverTotal": "pd_system_s",
+    "OverallAlgorithm": "ipopt_total_s",
+}
+
+
+def solve_timing(stats, timing_file=None):
+    """Where a solve's time went: CasADi's per-function CPU times and call counts (f, g,
+    grad_f, jac_g, hess_l) and, from IPOPT's timing statistics in `timing_file` (written
+    with print_timing_statistics), its linear-solver times (CPU s)."""
+    out = {}
+    for k in ("nlp_f", "nlp_g", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l"):
+        short = k[4:]
+        out[f"t_{short}_s"] = float(stats.get(f"t_proc_{k}", 0.0))
+        out[f"n_{short}"] = int(stats.get(f"n_call_{k}", 0))
+    out["t_functions_s"] = sum(out[f"t_{k[4:]}_s"] for k in ("nlp_f", "nlp_g", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l"))
+    if timing_file and Path(timing_file).is_file():
+        import re
+
+        text = Path(timing_file).read_text()
+        for label, name in _IPOPT_TIMERS.items():
+            m = re.search(rf"^\s*{label}\.*:\s*([0-9.eE+-]+)", text, re.M)
+            if m:
+                out[name] = float(m.group(1))
+        m = re.search(r"Total seconds in IPOPT \(w/o function evaluations\)\s*=\s*([0-9.eE+-]+)", text)
+        if m:
+            out["ipopt_wo_functions_s"] = float(m.group(1))
+        out["linsys_s"] = sum(out.get(v, 0.0) for v in ("linsys_symbolic_s", "linsys_factor_s", "linsys_backsolve_s"))
+    return out
 
 
 class AssembledNLP:
     """The NLP of node groups over a Layout, with parameters p (n_p,) and variable
-    bounds lbx, ubx (n_x,). build_s is the wall time of building."""
+    bounds lbx, ubx (n_x,). build_s is the wall time of building; `timing` its parts (s):
+    nodes_s (values, gradients, Jacobians), hessian_s (the assembled Hessian, with its
+    per-node functions), nlpsol_s, derive_s (AD of the node functions: within nodes_s and
+    hessian_s), compile_s (compiling, within them too), cache_hits (compiled node
+    functions loaded from the persistent cache). Set `ipopt_timing` for IPOPT's timing
+    statistics in each solve's `timing`."""
 
-    def __init__(self, layout, groups, n_p, lbx, ubx, options=None, progress=None, cost_hessian="exact", compiler="none"):
+    ipopt_timing = False
+
+    def __init__(self, layout, groups, n_p, lbx, ubx, options=None, progress=None, cost_hessian="exact", compiler="none", hessian="split"):
         t0 = time.perf_counter()
+        self.timing, self._timing_dir, self._timing_files = {}, None, {}
         if cost_hessian not in ("exact", "gauss_newton"):
             raise ValueError(f"cost_hessian must be 'exact' or 'gauss_newton', got {cost_hessian!r}")
+        if hessian not in ("split", "ad"):
+            raise ValueError(f"hessian must be 'split' or 'ad', got {hessian!r}")
+        self.hessian_mode = hessian
         self.cost_hessian = cost_hessian
         self._native = NativeFunctions(compiler)
         self.layout, self.groups, self.n_p = layout, list(groups), int(n_p)
@@ -241,13 +338,14 @@ class AssembledNLP:
             w = ca.DM(np.asarray(grp.weights, float)).T
             f = f + ca.dot(C, w)
             if not c1.is_zero():  # a group with a cost term
-                fc = self._native(ca.Function(f"{grp.name}_grad", [y1, p1], [ca.gradient(c1, y1)]), N)
+                fc = self._native.derived(f"{grp.name}_grad", fun, lambda: ca.Function(f"{grp.name}_grad", [y1, p1], [ca.gradient(c1, y1)]), N)
                 grad = grad + ca.mtimes(Adm.T, ca.vec(fc.map(N)(Y, P) * ca.repmat(w, n_y, 1)))
             if grp.n_g:
-                fj = self._native(ca.Function(f"{grp.name}_jac", [y1, p1], [ca.jacobian(g1, y1)]), N)
+                fj = self._native.derived(f"{grp.name}_jac", fun, lambda: ca.Function(f"{grp.name}_jac", [y1, p1], [ca.jacobian(g1, y1)]), N)
                 gs.append(ca.vec(G))
                 jacs.append(ca.mtimes(_blockdiag(fj.map(N)(Y, P), n_y, N), Adm))
             self._blocks.append((grp, Adm, Y, P, w, y1, p1, g1, c1, r1))
+        self.timing["nodes_s"] = time.perf_counter() - t0
         g = ca.vertcat(*gs) if gs else ca.MX(0, 1)
         J = ca.vertcat(*jacs) if jacs else ca.MX(0, nx)
         self._f, self._g = f, g
@@ -269,12 +367,15 @@ class AssembledNLP:
             self.solver_for(self.options)
         self.build_s = time.perf_counter() - t0
         nat = self._native
-        self.progress(f"built in {self.build_s:.2f} s" + (f" ({nat.compiled} node functions compiled with {nat.compiler} in {nat.compile_s:.1f} s)" if nat.compiled else ""))
+        self.timing.update({"derive_s": nat.derive_s, "compile_s": nat.compile_s, "compiled": nat.compiled, "cache_hits": nat.cache_hits})
+        self.progress(f"built in {self.build_s:.2f} s" + (f" ({nat.compiled} node functions compiled with {nat.compiler}, {nat.cache_hits} of them"
+                                                          f" from the cache, {nat.compile_s:.1f} s compiling)" if nat.compiled else ""))
 
     def _hessian(self):
         """The Lagrangian Hessian Function, assembled from per-node Hessians (built once)."""
         if "hess_lag" in self.derivatives:
             return self.derivatives["hess_lag"]
+        t0 = time.perf_counter()
         nx = self.layout.n_x
         lam_f = ca.MX.sym("lam_f")
         lam_g = ca.MX.sym("lam_g", self.n_constraints)
@@ -282,25 +383,74 @@ class AssembledNLP:
         k_g = 0
         for grp, Adm, Y, P, w, y1, p1, g1, c1, r1 in self._blocks:
             N, n_y = grp.n, y1.numel()
-            sig, lam = ca.SX.sym("sigma"), ca.SX.sym("lam", grp.n_g)
-            if self.cost_hessian == "gauss_newton" and r1 is not None and r1.numel():
-                # c = r^T r: 2 J_r^T J_r, positive semi-definite (the residuals' own
-                # curvature dropped), plus the constraints' exact curvature
-                jr = ca.jacobian(r1, y1)
-                hc = 2.0 * sig * ca.mtimes(jr.T, jr)
-                hg = ca.hessian(ca.dot(lam, g1), y1)[0] if grp.n_g else ca.SX(n_y, n_y)
-                hl = hc + hg
-            else:
-                lag = sig * c1 + (ca.dot(lam, g1) if grp.n_g else 0)
-                hl = ca.hessian(lag, y1)[0]
-            fh = self._native(ca.Function(f"{grp.name}_hess", [y1, p1, sig, lam], [hl]), N)
+            gauss_newton = self.cost_hessian == "gauss_newton" and r1 is not None and r1.numel()
             lam_k = ca.reshape(lam_g[k_g : k_g + N * grp.n_g], grp.n_g, N) if grp.n_g else ca.MX(0, N)
             k_g += N * grp.n_g
+            if self.hessian_mode == "split" and grp.outer is not None and not gauss_newton:
+                hess = hess + ca.mtimes(Adm.T, ca.mtimes(self._split_hessian(grp, Y, P, lam_f * w, lam_k), Adm))
+                continue
+
+            def build(grp=grp, y1=y1, p1=p1, g1=g1, c1=c1, r1=r1, n_y=n_y, gauss_newton=gauss_newton):
+                sig, lam = ca.SX.sym("sigma"), ca.SX.sym("lam", grp.n_g)
+                if gauss_newton:
+                    # c = r^T r: 2 J_r^T J_r, positive semi-definite (the residuals' own
+                    # curvature dropped), plus the constraints' exact curvature
+                    jr = ca.jacobian(r1, y1)
+                    hc = 2.0 * sig * ca.mtimes(jr.T, jr)
+                    hg = ca.hessian(ca.dot(lam, g1), y1)[0] if grp.n_g else ca.SX(n_y, n_y)
+                    hl = hc + hg
+                else:
+                    lag = sig * c1 + (ca.dot(lam, g1) if grp.n_g else 0)
+                    hl = ca.hessian(lag, y1)[0]
+                return ca.Function(f"{grp.name}_hess", [y1, p1, sig, lam], [hl])
+
+            fh = self._native.derived(f"{grp.name}_hess", grp.function, build, N, recipe="gauss_newton" if gauss_newton else "exact")
             Hm = fh.map(N)(Y, P, lam_f * w, lam_k)
             hess = hess + ca.mtimes(Adm.T, ca.mtimes(_blockdiag(Hm, n_y, N), Adm))
         self.derivatives["hess_lag"] = ca.Function("nlp_hess_l", [self._x, self._p, lam_f, lam_g], [ca.triu(hess)],
                                                    ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
+        self.timing["hessian_s"] = time.perf_counter() - t0
         return self.derivatives["hess_lag"]
+
+    def _split_hessian(self, grp, Y, P, sig, lam):
+        """Block-diagonal (N n_y, N n_y) Lagrangian Hessian of a group split through its
+        inverse dynamics z = inner(y, p) (L = sig c + lam^T g of outer(y, z, p)):
+
+            H = L_yy + L_yz J + J^T L_zy + J^T L_zz J + d2(mu^T z)/dy2,  J = dz/dy, mu = L_z.
+
+        Per node: the outer function's Hessian over (y, z) (small: the dynamics are not in
+        it), the inner Jacobian and the Hessian of mu^T z (the same functions for every
+        group of a body: derived once); the products in sparse MX. Equal to the Hessian of
+        the composed function up to round-off (tests/test_assembled.py)."""
+        inner, outer, N = grp.inner, grp.outer, grp.n
+        n_y, n_z, n_p = outer.size1_in(0), outer.size1_in(1), outer.size1_in(2)
+        y, z, p = ca.SX.sym("y", n_y), ca.SX.sym("z", n_z), ca.SX.sym("p", n_p)
+
+        def build_jac():
+            zv = inner(y, p)
+            return ca.Function("tau_raw_jac", [y, p], [zv, ca.jacobian(zv, y)])
+
+        def build_inner_hess():
+            mu = ca.SX.sym("mu", n_z)
+            return ca.Function("tau_raw_hess", [y, p, mu], [ca.hessian(ca.dot(mu, inner(y, p)), y)[0]])
+
+        def build_outer_hess():
+            s, lm = ca.SX.sym("sigma"), ca.SX.sym("lam", grp.n_g)
+            outs = outer(y, z, p)
+            lag = s * outs[1] + (ca.dot(lm, outs[0]) if grp.n_g else 0)
+            hw = ca.hessian(lag, ca.vertcat(y, z))[0]
+            return ca.Function(f"{grp.name}_outer_hess", [y, z, p, s, lm],
+                               [hw[:n_y, :n_y], hw[:n_y, n_y:], hw[n_y:, n_y:], ca.gradient(lag, z)])
+
+        fj = self._native.derived("tau_raw_jac", inner, build_jac, N)
+        fi = self._native.derived("tau_raw_hess", inner, build_inner_hess, N)
+        fo = self._native.derived(f"{grp.name}_outer_hess", outer, build_outer_hess, N)
+        Z, JZ = fj.map(N)(Y, P)
+        Hyy, Hyz, Hzz, Gz = fo.map(N)(Y, Z, P, sig, lam)
+        Hin = fi.map(N)(Y, P, Gz)
+        Jb = _blockdiag(JZ, n_y, N)
+        K = ca.mtimes(_blockdiag(Hyz, n_z, N), Jb)
+        return _blockdiag(Hyy + Hin, n_y, N) + K + K.T + ca.mtimes(Jb.T, ca.mtimes(_blockdiag(Hzz, n_z, N), Jb))
 
     def _scaled_functions(self, exact):
         """The NLP in scaled variables z (x = d * z, d a solver parameter after p):
@@ -332,10 +482,22 @@ class AssembledNLP:
 
     def solver_for(self, options):
         """An IPOPT solver over the same functions with these options (cached by them);
-        its variables are z = x / d and its parameters (p, d)."""
+        its variables are z = x / d and its parameters (p, d). With `ipopt_timing` set,
+        IPOPT's timing statistics go to a file (read by solve into its `timing`)."""
         opts = dict(self.options)
         opts.update(options or {})
-        key = repr(sorted(opts.items()))
+        if self.ipopt_timing:
+            import tempfile
+
+            if self._timing_dir is None:
+                self._timing_dir = tempfile.TemporaryDirectory(prefix="predyn_ipopt_")
+            opts.update({"ipopt.print_timing_statistics": "yes", "ipopt.file_print_level": 3,
+                         "ipopt.output_file": str(Path(self._timing_dir.name) / f"ipopt_{len(self._solvers)}.txt")})
+            key = repr(sorted((k, v) for k, v in opts.items() if k != "ipopt.output_file"))
+            if key in self._solvers:
+                return self._solvers[key]
+        else:
+            key = repr(sorted(opts.items()))
         if key not in self._solvers:
             exact = opts.get("ipopt.hessian_approximation", "exact") == "exact"
             fz = self._scaled_functions(exact)
@@ -343,7 +505,10 @@ class AssembledNLP:
             full["grad_f"], full["jac_g"] = fz["grad_f"], fz["jac_g"]
             if exact:
                 full["hess_lag"] = fz["hess_lag"]
+            t0 = time.perf_counter()
             self._solvers[key] = ca.nlpsol("predyn_wholebody", "ipopt", {"x": fz["x"], "p": fz["p"], "f": fz["f"], "g": fz["g"]}, full)
+            self.timing["nlpsol_s"] = self.timing.get("nlpsol_s", 0.0) + time.perf_counter() - t0
+            self._timing_files[id(self._solvers[key])] = opts.get("ipopt.output_file")
         return self._solvers[key]
 
     def jacobi_scale(self, x, p, lo=0.1, hi=10.0):
@@ -373,13 +538,14 @@ class AssembledNLP:
         d = np.ones(self.layout.n_x) if scale is None else np.asarray(scale, float)
         x0 = np.clip(np.asarray(x0, float), self.lbx, self.ubx)
         self.progress(f"[{stage}] solving with IPOPT ({self.n_variables} variables, {self.n_constraints} constraints)")
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = solver(x0=x0 / d, p=np.concatenate([p, d]), lbx=self.lbx / d, ubx=self.ubx / d, lbg=self.lbg, ubg=self.ubg)
-        solve_s = time.perf_counter() - t0
+        solve_s, solve_cpu_s = time.perf_counter() - t0, time.process_time() - c0
         st = solver.stats()
         xf = np.clip(d * np.asarray(res["x"]).ravel(), self.lbx, self.ubx)
         viol, where = self.violation(xf, p)
         out = {"status": st["return_status"], "success": bool(st["success"]), "iterations": int(st["iter_count"]),
-               "solve_s": solve_s, "x": xf, "f": float(res["f"]), "max_violation": viol, "worst_constraint": where}
+               "solve_s": solve_s, "x": xf, "f": float(res["f"]), "max_violation": viol, "worst_constraint": where,
+               "timing": {"solve_cpu_s": solve_cpu_s, **solve_timing(st, self._timing_files.get(id(solver)))}}
         self.progress(f"[{stage}] {out['status']} after {out['iterations']} iterations, {solve_s:.2f} s (max violation {viol:.2e} at {where})")
         return out

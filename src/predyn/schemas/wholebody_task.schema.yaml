@@ -45,6 +45,7 @@ $defs:
       scaling: {enum: [jacobi, none], description: "variable scaling of the optimal stage (default jacobi)"}
       dynamic_constraints: {enum: [grid, quadrature], description: "where path terms that read the dynamics are imposed"}
       compile: {enum: [auto, tcc, none], description: "Jacobians and Hessians of the node groups as compiled code (auto: with tcc when it is on PATH, else not; the same numbers, evaluated 2-3x faster, for about 2 s of compiling per large function; default none)"}
+      hessian: {enum: [split, ad], description: "Lagrangian Hessian of the nodes that read the dynamics: split (default; by the chain rule through the inverse dynamics, 2-3x fewer operations) or ad (AD of the whole node function); the same numbers up to round-off"}
   body:
     type: object
     required: [stature_m, mass_kg]

@@ -584,7 +584,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     lbx, ubx = control_point_bounds(model, active, frozen, layout)
     opts = {f"ipopt.{k}": v for k, v in case.get("ipopt", {}).items()}
     nlp = AssembledNLP(layout, groups_out, params.size, lbx, ubx, options=opts, progress=progress,
-                       compiler=trc.get("compile", "none"))
+                       compiler=trc.get("compile", "none"), hessian=trc.get("hessian", "split"))
     setup = WholeBodySetup(task, case, model, body, layout, phases + [heel_strike_phase(model, phases, jacs)], params, nlp, terms, gait,
                            case.get("initial", {}),
                            params.pack(), 0.0, None if data_dir is None else Path(data_dir))
@@ -735,12 +735,9 @@ def _at_start(terms, prev, phase, periodic_start):
     return [t.at_switch(prev.name, phase.name) if prev is not None and t.closed_phase else t for t in terms]
 
 
-def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
-    m = times.shape[1]
-    n_y = 3 * na * m
-    y = ca.SX.sym("y", n_y)
-    p = ca.SX.sym("p", n_p)
-    nodes = [NodeData(body, y[3 * na * j : 3 * na * (j + 1)], p, phase) for j in range(m)]
+def _node_outputs(nodes, con_terms, cost_terms, p):
+    """(g, c, r, lb, ub, scale, labels) of a node group over its NodeData `nodes`."""
+    phase = nodes[0].phase
     rows, lbs, ubs, scales, labels = [], [], [], [], []
     for t in con_terms:
         v, lo, hi, sc = t.rows(nodes)
@@ -763,11 +760,35 @@ def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
             res.append(ca.sqrt(w * wt) * ca.vec(v))
     g = ca.vertcat(*rows) if rows else ca.SX(0, 1)
     r = ca.vertcat(*res) if res else ca.SX(0, 1)
+    return g, c, r, lbs, ubs, scales, labels
+
+
+def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
+    m = times.shape[1]
+    n_y = 3 * na * m
+    y = ca.SX.sym("y", n_y)
+    p = ca.SX.sym("p", n_p)
+    nodes = [NodeData(body, y[3 * na * j : 3 * na * (j + 1)], p, phase) for j in range(m)]
+    g, c, r, lbs, ubs, scales, labels = _node_outputs(nodes, con_terms, cost_terms, p)
     fun = ca.Function(name, [y, p], [g, c, r], ["y", "p"], ["g", "c", "r"], {"cse": True})
+    split = {}
+    if any("tau_raw" in d.__dict__ for d in nodes):
+        # the same outputs with the inverse dynamics as an input z (one tau_raw per node
+        # time; the cached property set beforehand): fun(y, p) = outer(y, inner(y, p), p),
+        # so the assembled NLP builds its Hessian by the chain rule through z
+        # (predyn.predict.assembled, NodeGroup.outer)
+        nz = body.model.ndof
+        z = ca.SX.sym("z", nz * m)
+        znodes = [NodeData(body, y[3 * na * j : 3 * na * (j + 1)], p, phase) for j in range(m)]
+        for j, d in enumerate(znodes):
+            d.__dict__["tau_raw"] = z[nz * j : nz * (j + 1)]
+        gz, cz, rz = _node_outputs(znodes, con_terms, cost_terms, p)[:3]
+        split = {"outer": ca.Function(f"{name}_outer", [y, z, p], [gz, cz, rz], ["y", "z", "p"], ["g", "c", "r"], {"cse": True}),
+                 "inner": ca.Function("tau_raw", [y, p], [ca.vertcat(*[d.tau_raw for d in nodes])], ["y", "p"], ["z"], {"cse": True})}
     lb = np.concatenate(lbs) if lbs else np.zeros(0)
     ub = np.concatenate(ubs) if ubs else np.zeros(0)
     sc = np.concatenate(scales) if scales else np.zeros(0)
-    return NodeGroup(name, times, fun, lb, ub, sc, np.asarray(weights, float), labels)
+    return NodeGroup(name, times, fun, lb, ub, sc, np.asarray(weights, float), labels, **split)
 
 
 # -- initial guess ----------------------------------------------------------------------
