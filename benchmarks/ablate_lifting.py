@@ -57,6 +57,7 @@ CASE = "millard2017_stoop"
 VARIANTS = {
     "default": lambda d: d,
     "passive": lambda d: {**d, "passive_moments": {"table": "config/passive/anderson1999.yaml"}},
+    "riener_edrich": lambda d: {**d, "passive_moments": {"table": "config/passive/riener_edrich1999.yaml"}},
     # the lift ends standing: trunk (pelvis to neck) and thighs within 10 deg of vertical at the end
     "upright_end": _add_terms(CASE, {"type": "segment_inclination", "mode": "endpoint", "at": "end", "max_deg": 10.0,
                                      "segments": [["midhip", "neck_lower"], ["hip_r", "knee_r"], ["hip_l", "knee_l"]]}),

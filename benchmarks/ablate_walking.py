@@ -91,6 +91,9 @@ VARIANTS = {
     "hip_isotropic": _limits({"hip_adduction_*": 216.0, "hip_rotation_*": 216.0}),
     "hip_isotropic_150": _limits({"hip_flexion_*": 150.0, "hip_adduction_*": 150.0, "hip_rotation_*": 150.0}),
     "passive": lambda d: {**d, "passive_moments": {"table": "config/passive/anderson1999.yaml"}},
+    "no_passive_moments": lambda d: {**d, "passive_moments": None},
+    # the hip, knee and ankle coupled through biarticular passive tissue (Riener & Edrich 1999)
+    "riener_edrich": lambda d: {**d, "passive_moments": {"table": "config/passive/riener_edrich1999.yaml"}},
     # the effort on each joint's moment vector (anatomical axes) instead of on the Euler
     # DOFs' generalized torques
     "moment_effort": lambda d: {**d, "terms": [dict(t, type="joint_moments") if t["type"] == "joint_torques" and t.get("mode") == "cost"

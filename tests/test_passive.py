@@ -116,3 +116,47 @@ def test_a_pattern_matching_no_dof_is_an_error(model, tmp_path):
 def test_a_missing_table_names_the_task_field(model, tmp_path):
     with pytest.raises(InputError, match=r"task\.yaml.*passive_moments\.table"):
         load_passive_moments({"table": "nope.yaml"}, model, "task.yaml", root=tmp_path)
+
+
+def riener_edrich(h, k, a):
+    """The published leg moments (Riener & Edrich 1999, as in gurchiek/nms-dyn), deg in."""
+    hip = np.exp(1.4655 - 0.0034 * k - 0.0750 * h) - np.exp(1.3403 - 0.0226 * k + 0.0305 * h) + 8.072
+    knee = (np.exp(1.800 + 0.0460 * a - 0.0352 * k + 0.0217 * h) - np.exp(-3.971 + 0.0004 * a + 0.0495 * k - 0.0128 * h)
+            - 4.820 + np.exp(2.220 - 1.50 * k))
+    ankle = np.exp(-7.9763 - 0.1949 * a + 0.0008 * k) - np.exp(2.1016 + 0.0843 * a - 0.0176 * k) + 1.792
+    return hip, knee, ankle
+
+
+@pytest.fixture(scope="module")
+def coupled(model):
+    return load_passive_moments({"table": "config/passive/riener_edrich1999.yaml"}, model, "test", root=REPO)
+
+
+def test_riener_edrich_legs_against_the_published_formulas(model, coupled):
+    rng = np.random.default_rng(5)
+    for side in ("r", "l"):
+        i = [model.dof_names.index(f"{j}_{side}") for j in ("hip_flexion", "knee_flexion", "ankle_dorsiflexion")]
+        for _ in range(5):
+            h, k, a = rng.uniform(-20, 80), rng.uniform(5, 100), rng.uniform(-40, 20)
+            q, qd = np.zeros(model.ndof), np.zeros(model.ndof)
+            q[i] = np.deg2rad([h, k, a])
+            qd[i] = [1.0, -2.0, 0.5]
+            m = coupled.torque(q, qd)
+            np.testing.assert_allclose(m[i], np.array(riener_edrich(h, k, a)) - 0.1 * qd[i], rtol=1e-9, atol=1e-9)
+
+
+def test_riener_edrich_couple_the_joints_as_biarticular_tissue_does(model, coupled):
+    """The gastrocnemius resists dorsiflexion more with the knee straight; the hamstrings
+    resist hip flexion more with the knee straight."""
+    ia, ik, ih = (model.dof_names.index(n) for n in ("ankle_dorsiflexion_r", "knee_flexion_r", "hip_flexion_r"))
+
+    def at(h, k, a):
+        q = np.zeros(model.ndof)
+        q[[ih, ik, ia]] = np.deg2rad([h, k, a])
+        return coupled.torque(q, np.zeros(model.ndof))
+
+    straight, bent = at(0, 5, 20)[ia], at(0, 60, 20)[ia]
+    assert straight < -30.0 and bent < 0 and abs(bent) < 0.5 * abs(straight)
+    assert at(60, 5, 0)[ih] < -10.0 and at(60, 5, 0)[ih] < at(60, 60, 0)[ih]
+    # the other DOFs keep the joint-limit set: hip adduction as in the Anderson table
+    assert {e.dof for e in coupled.entries}.isdisjoint({ia, ik, ih})

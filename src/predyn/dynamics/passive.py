@@ -25,7 +25,7 @@ import numpy as np
 
 from predyn.errors import InputError
 
-__all__ = ["PassiveEntry", "PassiveJointMoments", "load_passive_moments"]
+__all__ = ["PassiveEntry", "RienerEdrichLeg", "PassiveJointMoments", "load_passive_moments"]
 
 
 @dataclass(frozen=True)
@@ -50,6 +50,41 @@ class PassiveEntry:
 
 
 @dataclass(frozen=True)
+class RienerEdrichLeg:
+    """One leg's passive hip flexion, knee flexion and ankle dorsiflexion moments (N m) of
+    Riener & Edrich (1999, J Biomech 32:539), which couple the joints through the
+    biarticular muscles' passive tissue (angles h, k, a in deg: hip flexion, knee flexion,
+    ankle dorsiflexion, each + in the model's sense):
+
+        M_hip   = exp(1.4655 - 0.0034 k - 0.0750 h) - exp(1.3403 - 0.0226 k + 0.0305 h) + 8.072
+        M_knee  = exp(1.800 + 0.0460 a - 0.0352 k + 0.0217 h)
+                  - exp(-3.971 + 0.0004 a + 0.0495 k - 0.0128 h) - 4.820 + exp(2.220 - c_hyper k)
+        M_ankle = exp(-7.9763 - 0.1949 a + 0.0008 k) - exp(2.1016 + 0.0843 a - 0.0176 k) + 1.792
+
+    (+ = a moment toward flexion / dorsiflexion), minus the damping times each rate.
+    `coefficients` holds the numbers as the table file gives them."""
+
+    hip: int
+    knee: int
+    ankle: int
+    coefficients: dict
+    damping: float = 0.0
+
+    def moments(self, q, qd, exp=np.exp):
+        """(hip, knee, ankle) moments (N m) from q, qd (rad, rad/s) of the whole model."""
+        d = 180.0 / np.pi
+        h, k, a = q[self.hip] * d, q[self.knee] * d, q[self.ankle] * d
+        c = self.coefficients
+        hip = exp(c["hip"][0] + c["hip"][1] * k + c["hip"][2] * h) - exp(c["hip"][3] + c["hip"][4] * k + c["hip"][5] * h) + c["hip"][6]
+        kn = c["knee"]
+        knee = (exp(kn[0] + kn[1] * a + kn[2] * k + kn[3] * h) - exp(kn[4] + kn[5] * a + kn[6] * k + kn[7] * h) + kn[8]
+                + exp(kn[9] + kn[10] * k))
+        an = c["ankle"]
+        ankle = exp(an[0] + an[1] * a + an[2] * k) - exp(an[3] + an[4] * a + an[5] * k) + an[6]
+        return (hip - self.damping * qd[self.hip], knee - self.damping * qd[self.knee], ankle - self.damping * qd[self.ankle])
+
+
+@dataclass(frozen=True)
 class PassiveJointMoments:
     """Immutable per-model set of passive moments (model/data split: no state).
     `torque(q, qd)` -> (n,) generalized forces (N m) on every DOF (zero where none is
@@ -57,22 +92,26 @@ class PassiveJointMoments:
 
     ndof: int
     entries: tuple
+    legs: tuple = ()  # RienerEdrichLeg: coupled hip/knee/ankle moments
 
     @property
     def dofs(self):
-        return tuple(e.dof for e in self.entries)
+        return tuple(e.dof for e in self.entries) + tuple(i for g in self.legs for i in (g.hip, g.knee, g.ankle))
 
     def torque(self, q, qd):
-        if isinstance(q, (ca.SX, ca.MX, ca.DM)):
+        symbolic = isinstance(q, (ca.SX, ca.MX, ca.DM))
+        if symbolic:
             out = [ca.SX(0.0) if isinstance(q, ca.SX) else 0.0] * self.ndof
-            for e in self.entries:
-                out[e.dof] = e.moment(q[e.dof], qd[e.dof], exp=ca.exp)
-            return ca.vertcat(*out)
-        q, qd = np.asarray(q, float), np.asarray(qd, float)
-        out = np.zeros(q.shape)
+        else:
+            q, qd = np.asarray(q, float), np.asarray(qd, float)
+            out = np.zeros(q.shape)
+        exp = ca.exp if symbolic else np.exp
         for e in self.entries:
-            out[e.dof] = e.moment(q[e.dof], qd[e.dof])
-        return out
+            out[e.dof] = e.moment(q[e.dof], qd[e.dof], exp=exp)
+        for g in self.legs:
+            for i, m in zip((g.hip, g.knee, g.ankle), g.moments(q, qd, exp=exp)):
+                out[i] = m
+        return ca.vertcat(*out) if symbolic else out
 
 
 def load_passive_moments(spec, model, path, field="passive_moments", root="."):
@@ -91,16 +130,27 @@ def load_passive_moments(spec, model, path, field="passive_moments", root="."):
     damping = float(spec.get("damping_Nms_per_rad", table.get("damping_Nms_per_rad", 0.0)))
     names = model.dof_names
     entries, seen = [], {}
-    for k, row in enumerate(table["dofs"]):
+    legs = []
+    for k, leg in enumerate(table.get("riener_edrich_legs", [])):
+        idx = {}
+        for role in ("hip", "knee", "ankle"):
+            if leg[role] not in names:
+                raise InputError(table_path, f"riener_edrich_legs.{k}.{role}", f"a DOF of model {model.name}", leg[role])
+            idx[role] = names.index(leg[role])
+            if idx[role] in seen:
+                raise InputError(table_path, f"riener_edrich_legs.{k}.{role}", "each DOF once", leg[role])
+            seen[idx[role]] = f"riener_edrich_legs.{k}"
+        legs.append(RienerEdrichLeg(idx["hip"], idx["knee"], idx["ankle"], dict(table["riener_edrich"]), damping))
+    for k, row in enumerate(table.get("dofs", [])):
         for pat in row["dofs"]:
             hits = [i for i, n in enumerate(names) if fnmatch.fnmatch(n, pat)]
             if not hits:
                 raise InputError(table_path, f"dofs.{k}.dofs", f"a pattern matching a DOF of model {model.name}", pat)
             for i in hits:
                 if i in seen:
-                    raise InputError(table_path, f"dofs.{k}.dofs", f"each DOF once (also in dofs.{seen[i]})", names[i])
-                seen[i] = k
+                    raise InputError(table_path, f"dofs.{k}.dofs", f"each DOF once (also in {seen[i]})", names[i])
+                seen[i] = f"dofs.{k}"
                 lo, hi = (np.deg2rad(float(v)) for v in row["theta_deg"])
                 entries.append(PassiveEntry(i, tuple(float(v) for v in row["k"]), lo, hi, float(row.get("sign", 1.0)),
                                             damping, str(table.get("source", ""))))
-    return PassiveJointMoments(model.ndof, tuple(sorted(entries, key=lambda e: e.dof)))
+    return PassiveJointMoments(model.ndof, tuple(sorted(entries, key=lambda e: e.dof)), tuple(legs))

@@ -4,7 +4,7 @@ description: >
   Double-exponential passive joint moments per DOF, M_ref = k1 exp(k2 (theta - theta_upper))
   + k3 exp(k4 (theta - theta_lower)) - damping theta_dot, theta = sign q (rad).
 type: object
-required: [source, citation, dofs]
+required: [source, citation]
 additionalProperties: false
 properties:
   source: {type: string}
@@ -12,6 +12,22 @@ properties:
   licence: {type: string}
   notes: {type: string}
   damping_Nms_per_rad: {type: number, minimum: 0}
+  riener_edrich:
+    type: object
+    required: [hip, knee, ankle]
+    additionalProperties: false
+    description: "coefficients of the Riener & Edrich (1999) leg moments (predyn.dynamics.passive.RienerEdrichLeg)"
+    properties:
+      hip: {type: array, items: {type: number}, minItems: 7, maxItems: 7}
+      knee: {type: array, items: {type: number}, minItems: 11, maxItems: 11}
+      ankle: {type: array, items: {type: number}, minItems: 7, maxItems: 7}
+  riener_edrich_legs:
+    type: array
+    items:
+      type: object
+      required: [hip, knee, ankle]
+      additionalProperties: false
+      properties: {hip: {type: string}, knee: {type: string}, ankle: {type: string}}
   dofs:
     type: array
     minItems: 1
