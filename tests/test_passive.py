@@ -56,8 +56,10 @@ def test_published_formula_in_the_models_coordinates(model, passive, dof):
             m = passive.torque(q, qd)
             # the generalized force on the model's DOF is the reference moment, signed
             assert m[i] == pytest.approx(sign * falisse(k, th, q_ref, qd_ref), rel=1e-3, abs=1e-6)
-            others = np.arange(model.ndof) != i
+            chain = [i] + [c for e in passive.entries if e.dof == i for c in e.chain]
+            others = ~np.isin(np.arange(model.ndof), chain)
             np.testing.assert_array_equal(m[others], passive.torque(np.zeros(model.ndof), np.zeros(model.ndof))[others])
+            np.testing.assert_allclose(m[chain], m[i])  # a chain: the same moment on each joint
 
 
 def test_moments_push_back_into_the_models_joint_range(model, passive):
@@ -73,6 +75,21 @@ def test_moments_push_back_into_the_models_joint_range(model, passive):
         q[e.dof] = min(j.lower, ref[0]) - 0.2
         below = passive.torque(q, np.zeros(model.ndof))[e.dof]
         assert above < -0.1 and below > 0.1, (j.name, above, below)
+
+
+def test_the_spine_chain_takes_the_summed_angle(model, passive):
+    """The lumbar set acts on the sum of the four spine flexions (one passive structure
+    from pelvis to thorax), the same moment on each: spread over the joints or on one,
+    the same total extension gives the same moment."""
+    idx = [model.dof_names.index(f"spine{k}_flexion") for k in (1, 2, 3, 4)]
+    k, th, sign = PUBLISHED["spine1_flexion"]
+    q1, q4 = np.zeros(model.ndof), np.zeros(model.ndof)
+    q1[idx] = np.deg2rad(-8.0)  # 32 deg of extension, spread
+    q4[idx[0]] = np.deg2rad(-32.0)  # the same on one joint
+    m1, m4 = passive.torque(q1, np.zeros(model.ndof)), passive.torque(q4, np.zeros(model.ndof))
+    np.testing.assert_allclose(m1[idx], m4[idx[0]], rtol=1e-12)
+    assert m1[idx[0]] == pytest.approx(sign * falisse(k, th, sign * np.deg2rad(-32.0)), rel=1e-3)
+    assert m1[idx[0]] > 50.0  # 32 deg of extension is far past the set's 9.7 deg: strongly resisted
 
 
 def test_symbolic_and_numeric_paths_agree(model, passive):

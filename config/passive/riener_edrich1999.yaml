@@ -26,7 +26,10 @@ dofs:
   - {reference_coordinate: hip_rotation, dofs: ["hip_rotation_*"], k: [-0.03, 14.94, 0.03, -14.94], theta_deg: [-52.712, 52.712], sign: 1}
   - {reference_coordinate: subtalar_angle, dofs: ["ankle_inversion_*"], k: [-60.21, 16.32, 60.21, -16.32], theta_deg: [-37.242, 37.242], sign: 1}
   - {reference_coordinate: mtp_angle, dofs: ["toe_flexion_*"], k: [-0.9, 14.87, 0.18, -70.08], theta_deg: [0.0, 65.0], sign: -1}
-  # the lumbar set on the one active spine joint (spine2, spine3 frozen in the whole-body tasks)
-  - {reference_coordinate: lumbar_extension, dofs: [spine1_flexion], k: [-0.35, 30.72, 0.25, -20.36], theta_deg: [-30.0, 9.740], sign: -1}
-  - {reference_coordinate: lumbar_bending, dofs: [spine1_bending], k: [-0.25, 20.36, 0.25, -20.36], theta_deg: [-20.0, 20.0], sign: 1}
-  - {reference_coordinate: lumbar_rotation, dofs: [spine1_rotation], k: [-0.25, 20.36, 0.25, -20.36], theta_deg: [-20.0, 20.0], sign: 1}
+  # the lumbar set (OpenSim's one joint from pelvis to torso) on the model's four spine
+  # joints as one chain: of the summed angle, acting on each (frozen ones count as their
+  # neutral 0). Per joint, nothing stopped the lift's spine from ending at the four joints'
+  # extension limits (-38 deg in all)
+  - {reference_coordinate: lumbar_extension, dofs: ["spine?_flexion"], summed: true, k: [-0.35, 30.72, 0.25, -20.36], theta_deg: [-30.0, 9.740], sign: -1}
+  - {reference_coordinate: lumbar_bending, dofs: ["spine?_bending"], summed: true, k: [-0.25, 20.36, 0.25, -20.36], theta_deg: [-20.0, 20.0], sign: 1}
+  - {reference_coordinate: lumbar_rotation, dofs: ["spine?_rotation"], summed: true, k: [-0.25, 20.36, 0.25, -20.36], theta_deg: [-20.0, 20.0], sign: 1}

@@ -41,6 +41,9 @@ class PassiveEntry:
     sign: float
     damping: float
     source: str = ""
+    chain: tuple = ()  # further DOFs whose angles add to this one's (a serial chain that
+    # shares one passive structure, e.g. the four spine joints for the lumbar set): the
+    # moment is of the summed angle and acts on each of them
 
     def moment(self, q, qd, exp=np.exp):
         th, thd = self.sign * q, self.sign * qd
@@ -96,7 +99,8 @@ class PassiveJointMoments:
 
     @property
     def dofs(self):
-        return tuple(e.dof for e in self.entries) + tuple(i for g in self.legs for i in (g.hip, g.knee, g.ankle))
+        return (tuple(i for e in self.entries for i in (e.dof, *e.chain))
+                + tuple(i for g in self.legs for i in (g.hip, g.knee, g.ankle)))
 
     def torque(self, q, qd):
         symbolic = isinstance(q, (ca.SX, ca.MX, ca.DM))
@@ -107,7 +111,10 @@ class PassiveJointMoments:
             out = np.zeros(q.shape)
         exp = ca.exp if symbolic else np.exp
         for e in self.entries:
-            out[e.dof] = e.moment(q[e.dof], qd[e.dof], exp=exp)
+            idx = (e.dof, *e.chain)
+            m = e.moment(sum(q[i] for i in idx), sum(qd[i] for i in idx), exp=exp)
+            for i in idx:
+                out[i] = m
         for g in self.legs:
             for i, m in zip((g.hip, g.knee, g.ankle), g.moments(q, qd, exp=exp)):
                 out[i] = m
@@ -142,6 +149,7 @@ def load_passive_moments(spec, model, path, field="passive_moments", root="."):
             seen[idx[role]] = f"riener_edrich_legs.{k}"
         legs.append(RienerEdrichLeg(idx["hip"], idx["knee"], idx["ankle"], dict(table["riener_edrich"]), damping))
     for k, row in enumerate(table.get("dofs", [])):
+        matched = []
         for pat in row["dofs"]:
             hits = [i for i, n in enumerate(names) if fnmatch.fnmatch(n, pat)]
             if not hits:
@@ -150,7 +158,12 @@ def load_passive_moments(spec, model, path, field="passive_moments", root="."):
                 if i in seen:
                     raise InputError(table_path, f"dofs.{k}.dofs", f"each DOF once (also in {seen[i]})", names[i])
                 seen[i] = f"dofs.{k}"
-                lo, hi = (np.deg2rad(float(v)) for v in row["theta_deg"])
-                entries.append(PassiveEntry(i, tuple(float(v) for v in row["k"]), lo, hi, float(row.get("sign", 1.0)),
-                                            damping, str(table.get("source", ""))))
+                matched.append(i)
+        lo, hi = (np.deg2rad(float(v)) for v in row["theta_deg"])
+        make = lambda i, chain=(): PassiveEntry(i, tuple(float(v) for v in row["k"]), lo, hi,  # noqa: E731
+                                                float(row.get("sign", 1.0)), damping, str(table.get("source", "")), chain)
+        if row.get("summed", False):
+            entries.append(make(matched[0], tuple(matched[1:])))
+        else:
+            entries += [make(i) for i in matched]
     return PassiveJointMoments(model.ndof, tuple(sorted(entries, key=lambda e: e.dof)), tuple(legs))

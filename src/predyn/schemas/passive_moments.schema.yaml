@@ -46,3 +46,4 @@ properties:
           maxItems: 2
           description: theta_lower, theta_upper of the reference coordinate (deg)
         sign: {enum: [1, -1], description: reference coordinate = sign x model DOF}
+        summed: {type: boolean, description: "the DOFs form one chain: the reference coordinate is sign x the sum of their angles and the moment acts on each (default false: each DOF alone)"}
