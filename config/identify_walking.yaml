@@ -2,10 +2,9 @@
 # predyn.identify). Opt in, over the default config:
 #   tools/run.sh --configfile config/identify_walking.yaml
 # Writes results/identify/walking/walking_subject01/{weights,history,fit}.parquet.
-# Candidate cost terms: the step's effort (joint_torques, normalised by the torque limits),
-# the effort on the joints' anatomical moment vectors (joint_moments) and the ZMP's
-# distance from the support polygon's centre (zmp_support as a cost); each divided by its
-# value at the feasible solution (book eq. 8.19). Train: the processed subject01 walk
+# Candidate cost terms: the step's effort (joint_torques, normalised by the torque limits)
+# and the pelvis's rotation and list (dof_value costs: integral of the angle squared);
+# each divided by its value at the feasible solution (book eq. 8.19). Train: the processed subject01 walk
 # (results/mocap/subject01_walk1/cycles.parquet, rule cycles of the mocap stage: its mean
 # gait cycle); test: the Schwartz 2008 Free-speed band (never fitted).
 # Cost: each evaluation is one optimal solve of the step warm started from the last one
@@ -14,15 +13,20 @@
 # 25-40 min (not run to completion while this was written: see the README).
 identify:
   - name: walking_subject01
-    description: "walking step: effort + moment effort + stability, fitted to subject01_walk1, tested on Schwartz 2008 Free"
+    description: "walking step: effort + pelvis rotation and list, fitted to subject01_walk1, tested on Schwartz 2008 Free"
     task: config/tasks/walking.yaml
     case: step
-    terms: [joint_torques, moment_effort, stability]
+    terms: [joint_torques, pelvis_rotation, pelvis_list]
     add_terms:
-      - {type: joint_moments, normalise: true, name: moment_effort, weight: 0.0}
-      - {type: zmp_support, name: stability, weight: 0.0}
-    default: {joint_torques: 1.0, moment_effort: 0.0, stability: 0.0}
-    start: {joint_torques: 0.8, moment_effort: 0.1, stability: 0.1}
+      # a pelvis held facing forward and level (a stability criterion of the head-arms-trunk
+      # carrier, as Kim et al. 2005's trunk-upright criterion; book ch. 7 sec. 7.1): the
+      # ablations show no physics term that limits the step's pelvic rotation of +-27 deg
+      # and obliquity of +-17 deg (docs/realism.md), so whether such a criterion belongs in
+      # the cost, and how much, is left to the training walk
+      - {type: dof_value, name: pelvis_rotation, dof: pelvis_rotation, value: 0.0, unit: deg, weight: 0.0}
+      - {type: dof_value, name: pelvis_list, dof: pelvis_list, value: 0.0, unit: deg, weight: 0.0}
+    default: {joint_torques: 1.0, pelvis_rotation: 0.0, pelvis_list: 0.0}
+    start: {joint_torques: 0.8, pelvis_rotation: 0.1, pelvis_list: 0.1}
     train:
       - {trial: subject01_walk1}
     test:
