@@ -67,10 +67,11 @@ VARIANTS = {
                                         "segments": [["midhip", "neck_lower"]]},
                                  {"type": "segment_inclination", "mode": "endpoint", "at": "end", "max_deg": 20.0,
                                   "segments": [["hip_r", "knee_r"], ["hip_l", "knee_l"]]}),
+    "passive_upright": lambda d: VARIANTS["upright_end"](VARIANTS["passive"](d)),
+    "riener_edrich_upright": lambda d: VARIANTS["upright_end"](VARIANTS["riener_edrich"](d)),
     # the book's weights are for its lift (Table 8.1: w1 0.1 effort, w2 0.9 stability); effort alone
     "effort_only": lambda d: _case(d, CASE, weights={"effort": 1.0, "stability": 0.0}),
-    "moment_effort": lambda d: {**d, "terms": [dict(t, type="joint_moments") if t["type"] == "joint_torques" and t.get("mode") == "cost"
-                                               else t for t in d["terms"]]},
+    "moment_effort": lambda d: {**d, "terms": [dict(t, type="joint_moments") if t.get("name") == "effort" else t for t in d["terms"]]},
 }
 
 

@@ -60,61 +60,58 @@ def _cp(n):
     return f
 
 
+def _cost(**change):
+    """The cost term joint_torques with fields changed (e.g. type, exponent)."""
+    def f(d):
+        d["terms"] = [dict(t, **change) if t["type"] == "joint_torques" and t.get("mode") == "cost" else t for t in d["terms"]]
+        return d
+
+    return f
+
+
+def _with(term):
+    """The task with one more term (unless it has one of that type already)."""
+    return lambda d: d if any(t["type"] == term["type"] for t in d["terms"]) else _terms(d, add=[term])
+
+
+# Each variant is one change to the task file (docs/realism.md has the table they gave).
 VARIANTS = {
     "default": lambda d: d,
     "cp12": _cp(12),
-    "no_passive": lambda d: (d.pop("passive_moments", None), d)[1],
+    # passive joint moments: none, Anderson's joint-limit set, Riener & Edrich's coupled legs
+    "no_passive_moments": lambda d: {**d, "passive_moments": None},
+    "passive": lambda d: {**d, "passive_moments": {"table": "config/passive/anderson1999.yaml"}},
+    "riener_edrich": lambda d: {**d, "passive_moments": {"table": "config/passive/riener_edrich1999.yaml"}},
+    "free_moment": _with({"type": "free_moment", "mode": "path", "max_ratio_m": 0.01}),
+    "no_free_moment": lambda d: _terms(d, drop=("free_moment",)),
     # the effort on each joint's moment vector (anatomical axes) instead of on the Euler
     # DOFs' generalized torques
-    "moment_effort": lambda d: {**d, "terms": [dict(t, type="joint_moments") if t["type"] == "joint_torques" and t.get("mode") == "cost"
-                                               else t for t in d["terms"]]},
-    "no_self_avoidance": lambda d: _terms(d, drop=("self_avoidance",)),
-    "no_arm_leg_coupling": lambda d: _terms(d, drop=("arm_leg_coupling",)),
-    # a shorter step at the same step time (0.5 m at 1.0 m/s, T = 0.5 s)
-    "step_0.5": lambda d: {**d, "gait": {**d["gait"], "step_length_m": 0.5, "speed_m_s": 1.0}},
-    "knee_free": lambda d: _terms(d, drop=("dof_value",)),
-    # the knee's 60 deg at the end of initial swing (73 % of the cycle, Ayyappa 1997), where
-    # swing-knee flexion peaks, instead of the middle of swing (80 %): u = 2 x 0.73 - 1
-    "knee_initial_swing": lambda d: {**d, "terms": [dict(t, at=0.46) if t["type"] == "dof_value" else t for t in d["terms"]]},
+    "moment_effort": _cost(type="joint_moments"),
     # the cubic effort of Ackermann & van den Bogert (2010, J Biomech 43:1055), on the
     # normalised torques: peaks cost more, loads spread over joints
-    "effort_cubed": lambda d: {**d, "terms": [dict(t, exponent=3) if t["type"] == "joint_torques" and t.get("mode") == "cost"
-                                              else t for t in d["terms"]]},
-    "free_moment": lambda d: _terms(d, add=[{"type": "free_moment", "mode": "path", "max_ratio_m": 0.01}]),
-    # a diagnosis, not a model: the pelvis held to the normal range; the effort by DOF then
-    # shows what the large rotation saves
-    "pelvis_held": lambda d: _terms(d, add=[{"type": "dof_value", "mode": "path", "dof": "pelvis_rotation", "value": 0.0,
-                                             "tolerance": 6.0, "unit": "deg"}]),
+    "effort_cubed": _cost(exponent=3),
     "hip_rotation_60": _limits({"hip_rotation_*": 60.0}),
+    "trunk_rotation_60": _limits({"spine*_rotation": 60.0}),
     # one normaliser for the three hip axes: an effort that does not depend on which of
     # the ball joint's Euler axes carries a moment
     "hip_isotropic": _limits({"hip_adduction_*": 216.0, "hip_rotation_*": 216.0}),
     "hip_isotropic_150": _limits({"hip_flexion_*": 150.0, "hip_adduction_*": 150.0, "hip_rotation_*": 150.0}),
-    "passive": lambda d: {**d, "passive_moments": {"table": "config/passive/anderson1999.yaml"}},
-    "no_passive_moments": lambda d: {**d, "passive_moments": None},
-    # the hip, knee and ankle coupled through biarticular passive tissue (Riener & Edrich 1999)
-    "riener_edrich": lambda d: {**d, "passive_moments": {"table": "config/passive/riener_edrich1999.yaml"}},
-    # the effort on each joint's moment vector (anatomical axes) instead of on the Euler
-    # DOFs' generalized torques
-    "moment_effort": lambda d: {**d, "terms": [dict(t, type="joint_moments") if t["type"] == "joint_torques" and t.get("mode") == "cost"
-                                               else t for t in d["terms"]]},
+    # PredSim's minimum distances between the legs, in the ground plane
+    "leg_gap": _with({"type": "point_distance", "mode": "path", "pairs": [
+        {"a": "heel_r", "b": "heel_l", "min_m": 0.09}, {"a": "toe_r", "b": "toe_l", "min_m": 0.10},
+        {"a": "ankle_r", "b": "ankle_l", "min_m": 0.11}]}),
     "no_self_avoidance": lambda d: _terms(d, drop=("self_avoidance",)),
     "no_arm_leg_coupling": lambda d: _terms(d, drop=("arm_leg_coupling",)),
-    # a shorter step at the same step time (0.5 m at 1.0 m/s, T = 0.5 s)
-    "step_0.5": lambda d: {**d, "gait": {**d["gait"], "step_length_m": 0.5, "speed_m_s": 1.0}},
     "knee_free": lambda d: _terms(d, drop=("dof_value",)),
     # the knee's 60 deg at the end of initial swing (73 % of the cycle, Ayyappa 1997), where
     # swing-knee flexion peaks, instead of the middle of swing (80 %): u = 2 x 0.73 - 1
     "knee_initial_swing": lambda d: {**d, "terms": [dict(t, at=0.46) if t["type"] == "dof_value" else t for t in d["terms"]]},
-    # the cubic effort of Ackermann & van den Bogert (2010, J Biomech 43:1055), on the
-    # normalised torques: peaks cost more, loads spread over joints
-    "effort_cubed": lambda d: {**d, "terms": [dict(t, exponent=3) if t["type"] == "joint_torques" and t.get("mode") == "cost"
-                                              else t for t in d["terms"]]},
-    "free_moment": lambda d: _terms(d, add=[{"type": "free_moment", "mode": "path", "max_ratio_m": 0.01}]),
-    "trunk_rotation_60": _limits({"spine*_rotation": 60.0}),
-    "leg_gap": lambda d: _terms(d, add=[{"type": "point_distance", "mode": "path", "pairs": [
-        {"a": "heel_r", "b": "heel_l", "min_m": 0.09}, {"a": "toe_r", "b": "toe_l", "min_m": 0.10},
-        {"a": "ankle_r", "b": "ankle_l", "min_m": 0.11}]}]),
+    # a shorter step at the same step time (0.5 m at 1.0 m/s, T = 0.5 s)
+    "step_0.5": lambda d: {**d, "gait": {**d["gait"], "step_length_m": 0.5, "speed_m_s": 1.0}},
+    # a diagnosis, not a model: the pelvis held to the normal range; the effort by DOF then
+    # shows what the large rotation saves
+    "pelvis_held": lambda d: _terms(d, add=[{"type": "dof_value", "mode": "path", "dof": "pelvis_rotation", "value": 0.0,
+                                             "tolerance": 6.0, "unit": "deg"}]),
 }
 
 
