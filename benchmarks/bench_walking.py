@@ -12,8 +12,12 @@ Variants (over the task file's settings):
   compiled          node Jacobians and Hessians compiled with tcc
   constraint_grid   torque limits, ZMP and friction on the constraint grid, 2 Gauss points
   mumps_default_order  MUMPS's own choice of ordering instead of METIS
-  hessian_ad        the node Hessians by AD of the whole node function (the engine before
-                    issue 19) instead of the chain rule through the inverse dynamics
+  hessian_ad        the node Hessians and Jacobians by AD of the whole node function (the
+                    engine before issue 19) instead of the chain rule through the inverse
+                    dynamics
+  id_jacobian_closed_form  the inverse dynamics' Jacobian in closed form
+                    (SpatialDynamics.id_derivatives) instead of AD, in the split Hessian
+                    and, through the chain rule, in the constraint Jacobian
 Compiled variants run twice: into an empty node-function cache (cache = cold) and from
 it (warm). Timing columns: graph_s (model, dynamics, node graphs), build_derive_s (AD of
 the node functions), build_compile_s; per stage t_<function>_s (CPU s in f, g, grad_f,
@@ -57,7 +61,9 @@ VARIANTS = {
     "mumps_default_order": {"ipopt": {"mumps_pivot_order": 7}},  # MUMPS chooses its ordering
     # the Lagrangian Hessian by AD of each whole node function (before issue 19) instead of
     # the chain rule through the inverse dynamics
-    "hessian_ad": {"transcription": {"hessian": "ad"}},
+    "hessian_ad": {"transcription": {"hessian": "ad", "id_jacobian": "ad"}},
+    # the inverse dynamics' Jacobian in closed form (id_derivatives) instead of AD
+    "id_jacobian_closed_form": {"transcription": {"id_jacobian": "closed_form"}},
 }
 
 

@@ -258,6 +258,24 @@ def test_walking_split_nodes_compose_and_match_ad():
         out = grp.outer(yv, grp.inner(yv, p), p)
         for a, b in zip(ref[:2], out[:2]):
             np.testing.assert_allclose(np.asarray(b), np.asarray(a), rtol=1e-12, atol=1e-12)
+    # the closed-form Jacobian of the inverse dynamics against AD of it (random loads)
+    pl = np.array(p, float)
+    for name in setup.body.load_names:
+        sl = setup.params.slice(f"load:{name}")
+        pl[sl] = rng.standard_normal(pl[sl].size) * 100.0
+    for grp in split[:3]:
+        assert grp.inner_jac is not None
+        n_y = grp.function.size1_in(0)
+        ys, ps = ca.SX.sym("y", n_y), ca.SX.sym("p", nlp.n_p)
+        ad = ca.Function("j", [ys, ps], [ca.jacobian(grp.inner(ys, ps), ys)])
+        yv = np.asarray(nlp.A[nlp.groups.index(grp)] @ x)[:n_y]
+        ref = np.asarray(ca.densify(ad(yv, pl)))
+        np.testing.assert_allclose(np.asarray(ca.densify(grp.inner_jac()(yv, pl)[1])), ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+    # and the NLP's constraint Jacobian through it against AD of each node function
+    cf_nlp = AssembledNLP(setup.layout, nlp.groups, nlp.n_p, nlp.lbx, nlp.ubx, id_jacobian="closed_form",
+                          options={"ipopt.hessian_approximation": "limited-memory"})
+    ja, jc = (np.asarray(ca.densify(n.derivatives["jac_g"](x, pl)[1])) for n in (nlp, cf_nlp))
+    np.testing.assert_allclose(jc, ja, rtol=0, atol=1e-12 * np.abs(ja).max())
     grp = next(g for g in split if g.name == "dynamics_rear_foot")
     n_y = grp.function.size1_in(0)
     y, ps, sig, lam = ca.SX.sym("y", n_y), ca.SX.sym("p", nlp.n_p), ca.SX.sym("s"), ca.SX.sym("l", grp.n_g)

@@ -62,6 +62,8 @@ class NodeGroup:
     # Lagrangian Hessian is then assembled by the chain rule through z (AssembledNLP)
     outer: ca.Function | None = None
     inner: ca.Function | None = None
+    # a callable building the Function (y, p) -> (z, dz/dy) of inner in closed form, or None
+    inner_jac: object = None
 
     def __post_init__(self):
         if not self.labels:
@@ -284,6 +286,18 @@ def solve_timing(stats, timing_file=None):
     return out
 
 
+def _closed_form_recipe():
+    import hashlib
+
+    import predyn.dynamics.spatial as spatial
+    import predyn.predict.dynamics_split as split
+
+    h = hashlib.sha256()
+    for mod in (spatial, split):
+        h.update(Path(mod.__file__).read_bytes())
+    return "closed_form:" + h.hexdigest()[:16]
+
+
 class AssembledNLP:
     """The NLP of node groups over a Layout, with parameters p (n_p,) and variable
     bounds lbx, ubx (n_x,). build_s is the wall time of building; `timing` its parts (s):
@@ -295,7 +309,7 @@ class AssembledNLP:
 
     ipopt_timing = False
 
-    def __init__(self, layout, groups, n_p, lbx, ubx, options=None, progress=None, cost_hessian="exact", compiler="none", hessian="split"):
+    def __init__(self, layout, groups, n_p, lbx, ubx, options=None, progress=None, cost_hessian="exact", compiler="none", hessian="split", id_jacobian="ad"):
         t0 = time.perf_counter()
         self.timing, self._timing_dir, self._timing_files = {}, None, {}
         if cost_hessian not in ("exact", "gauss_newton"):
@@ -303,6 +317,9 @@ class AssembledNLP:
         if hessian not in ("split", "ad"):
             raise ValueError(f"hessian must be 'split' or 'ad', got {hessian!r}")
         self.hessian_mode = hessian
+        if id_jacobian not in ("closed_form", "ad"):
+            raise ValueError(f"id_jacobian must be 'closed_form' or 'ad', got {id_jacobian!r}")
+        self.id_jacobian = id_jacobian
         self.cost_hessian = cost_hessian
         self._native = NativeFunctions(compiler)
         self.layout, self.groups, self.n_p = layout, list(groups), int(n_p)
@@ -341,9 +358,12 @@ class AssembledNLP:
                 fc = self._native.derived(f"{grp.name}_grad", fun, lambda: ca.Function(f"{grp.name}_grad", [y1, p1], [ca.gradient(c1, y1)]), N)
                 grad = grad + ca.mtimes(Adm.T, ca.vec(fc.map(N)(Y, P) * ca.repmat(w, n_y, 1)))
             if grp.n_g:
-                fj = self._native.derived(f"{grp.name}_jac", fun, lambda: ca.Function(f"{grp.name}_jac", [y1, p1], [ca.jacobian(g1, y1)]), N)
                 gs.append(ca.vec(G))
-                jacs.append(ca.mtimes(_blockdiag(fj.map(N)(Y, P), n_y, N), Adm))
+                if self._closed_form(grp):  # dg/dy + dg/dz dz/dy, dz/dy in closed form
+                    jacs.append(ca.mtimes(self._split_jacobian(grp, Y, P), Adm))
+                else:
+                    fj = self._native.derived(f"{grp.name}_jac", fun, lambda: ca.Function(f"{grp.name}_jac", [y1, p1], [ca.jacobian(g1, y1)]), N)
+                    jacs.append(ca.mtimes(_blockdiag(fj.map(N)(Y, P), n_y, N), Adm))
             self._blocks.append((grp, Adm, Y, P, w, y1, p1, g1, c1, r1))
         self.timing["nodes_s"] = time.perf_counter() - t0
         g = ca.vertcat(*gs) if gs else ca.MX(0, 1)
@@ -412,6 +432,41 @@ class AssembledNLP:
         self.timing["hessian_s"] = time.perf_counter() - t0
         return self.derivatives["hess_lag"]
 
+    def _closed_form(self, grp):
+        return self.id_jacobian == "closed_form" and grp.outer is not None and grp.inner_jac is not None
+
+    def _inner_jacobian(self, grp):
+        """(y, p) -> (z, dz/dy) of a split group's inverse dynamics: the closed form where
+        the group has it and id_jacobian is closed_form, else AD (derived once per body)."""
+        inner = grp.inner
+        if self._closed_form(grp):
+            # built once per inverse dynamics (memo by inner); the recipe names the code of
+            # the closed form, so that a change of it is a new cache entry
+            return self._native.derived("tau_raw_jac_cf", inner, grp.inner_jac, grp.n, recipe=_closed_form_recipe())
+        n_y, n_p = inner.size1_in(0), inner.size1_in(1)
+        y, p = ca.SX.sym("y", n_y), ca.SX.sym("p", n_p)
+
+        def build():
+            zv = inner(y, p)
+            return ca.Function("tau_raw_jac", [y, p], [zv, ca.jacobian(zv, y)])
+
+        return self._native.derived("tau_raw_jac", inner, build, grp.n)
+
+    def _split_jacobian(self, grp, Y, P):
+        """Block-diagonal constraint Jacobian dg/dy + dg/dz dz/dy of a split group."""
+        outer, N = grp.outer, grp.n
+        n_y, n_z, n_p = outer.size1_in(0), outer.size1_in(1), outer.size1_in(2)
+        y, z, p = ca.SX.sym("y", n_y), ca.SX.sym("z", n_z), ca.SX.sym("p", n_p)
+
+        def build():
+            g = outer(y, z, p)[0]
+            return ca.Function(f"{grp.name}_outer_jac", [y, z, p], [ca.jacobian(g, y), ca.jacobian(g, z)])
+
+        fo = self._native.derived(f"{grp.name}_outer_jac", outer, build, N)
+        Z, JZ = self._inner_jacobian(grp).map(N)(Y, P)
+        Gy, Gz = fo.map(N)(Y, Z, P)
+        return _blockdiag(Gy, n_y, N) + ca.mtimes(_blockdiag(Gz, n_z, N), _blockdiag(JZ, n_y, N))
+
     def _split_hessian(self, grp, Y, P, sig, lam):
         """Block-diagonal (N n_y, N n_y) Lagrangian Hessian of a group split through its
         inverse dynamics z = inner(y, p) (L = sig c + lam^T g of outer(y, z, p)):
@@ -426,10 +481,6 @@ class AssembledNLP:
         n_y, n_z, n_p = outer.size1_in(0), outer.size1_in(1), outer.size1_in(2)
         y, z, p = ca.SX.sym("y", n_y), ca.SX.sym("z", n_z), ca.SX.sym("p", n_p)
 
-        def build_jac():
-            zv = inner(y, p)
-            return ca.Function("tau_raw_jac", [y, p], [zv, ca.jacobian(zv, y)])
-
         def build_inner_hess():
             mu = ca.SX.sym("mu", n_z)
             return ca.Function("tau_raw_hess", [y, p, mu], [ca.hessian(ca.dot(mu, inner(y, p)), y)[0]])
@@ -442,7 +493,7 @@ class AssembledNLP:
             return ca.Function(f"{grp.name}_outer_hess", [y, z, p, s, lm],
                                [hw[:n_y, :n_y], hw[:n_y, n_y:], hw[n_y:, n_y:], ca.gradient(lag, z)])
 
-        fj = self._native.derived("tau_raw_jac", inner, build_jac, N)
+        fj = self._inner_jacobian(grp)
         fi = self._native.derived("tau_raw_hess", inner, build_inner_hess, N)
         fo = self._native.derived(f"{grp.name}_outer_hess", outer, build_outer_hess, N)
         Z, JZ = fj.map(N)(Y, P)

@@ -20,6 +20,7 @@ from predyn.dynamics import ground
 from predyn.errors import InputError
 from predyn.model import load_model
 from predyn.predict.assembled import AssembledNLP, Layout, NodeGroup
+from predyn.predict.dynamics_split import closed_form_available, inner_jacobian
 from predyn.predict.evaluation import (Body, NodeData, Parameters, Phase, Support, independent_rows, point_jacobians,
                                       rigid_contact_rows)
 from predyn.predict.terms import TermContext, glob_match, term_from_spec, term_schema
@@ -584,7 +585,8 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     lbx, ubx = control_point_bounds(model, active, frozen, layout)
     opts = {f"ipopt.{k}": v for k, v in case.get("ipopt", {}).items()}
     nlp = AssembledNLP(layout, groups_out, params.size, lbx, ubx, options=opts, progress=progress,
-                       compiler=trc.get("compile", "none"), hessian=trc.get("hessian", "split"))
+                       compiler=trc.get("compile", "none"), hessian=trc.get("hessian", "split"),
+                       id_jacobian=trc.get("id_jacobian", "ad"))
     setup = WholeBodySetup(task, case, model, body, layout, phases + [heel_strike_phase(model, phases, jacs)], params, nlp, terms, gait,
                            case.get("initial", {}),
                            params.pack(), 0.0, None if data_dir is None else Path(data_dir))
@@ -785,6 +787,9 @@ def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
         gz, cz, rz = _node_outputs(znodes, con_terms, cost_terms, p)[:3]
         split = {"outer": ca.Function(f"{name}_outer", [y, z, p], [gz, cz, rz], ["y", "z", "p"], ["g", "c", "r"], {"cse": True}),
                  "inner": ca.Function("tau_raw", [y, p], [ca.vertcat(*[d.tau_raw for d in nodes])], ["y", "p"], ["z"], {"cse": True})}
+        # and dz/dy by the closed-form RNEA derivatives where they apply (built on demand)
+        if closed_form_available(body):
+            split["inner_jac"] = lambda: inner_jacobian(body, nodes, y, p)
     lb = np.concatenate(lbs) if lbs else np.zeros(0)
     ub = np.concatenate(ubs) if ubs else np.zeros(0)
     sc = np.concatenate(scales) if scales else np.zeros(0)
