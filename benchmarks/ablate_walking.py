@@ -115,7 +115,7 @@ VARIANTS = {
 }
 
 
-def run_variant(name, fn, case, data_dir, seed=None):
+def run_variant(name, fn, case, data_dir, seed=None, noise=0.03):
     base = yaml.safe_load((REPO / "config" / "tasks" / "walking.yaml").read_text())
     d = fn(copy.deepcopy(base))
     with tempfile.TemporaryDirectory() as tmp:
@@ -126,12 +126,12 @@ def run_variant(name, fn, case, data_dir, seed=None):
         setup = build_wholebody_case(task, case, root=REPO, data_dir=data_dir)
         start = None
         if seed is not None:
-            # another start: the task's guess with every control point moved by N(0, 0.1)
-            # (rad or m), fixed seed
+            # another start: the task's guess with every control point moved by N(0, noise)
+            # (rad or m), fixed seed (N(0, 0.1): the feasibility stage failed from seed 1)
             from predyn.tasks.wholebody import initial_guess
 
             P = initial_guess(setup)["P"]
-            start = {"P": P + 0.1 * np.random.default_rng(seed).standard_normal(P.shape)}
+            start = {"P": P + noise * np.random.default_rng(seed).standard_normal(P.shape)}
         stages = dict(solve_stages(setup, start=start))
         wall = time.perf_counter() - t0
     opt = stages["optimal"]
@@ -176,6 +176,7 @@ def main():
     ap.add_argument("--case", default="step")
     ap.add_argument("--data-dir", default=str(REPO.parent / "shared" / "data"))
     ap.add_argument("--starts", type=int, default=1, help="starts per variant: the task's guess, then perturbed ones (seeds 1..)")
+    ap.add_argument("--noise", type=float, default=0.03, help="SD of the perturbed starts' control points (rad or m)")
     ap.add_argument("--out", default=str(REPO / "results" / "benchmarks" / "walking_ablation.parquet"))
     args = ap.parse_args()
     rows, ref = [], {}
@@ -184,7 +185,7 @@ def main():
     for variant, seed in runs:
         name = variant if seed is None else f"{variant}@start{seed}"
         print(f"[ablate] {name}: building and solving", flush=True)
-        row, ref, curves = run_variant(name, VARIANTS[variant], args.case, args.data_dir, seed)
+        row, ref, curves = run_variant(name, VARIANTS[variant], args.case, args.data_dir, seed, args.noise)
         row.pop("_profiles").to_parquet(out.with_name(f"{out.stem}_profiles_{name}.parquet"))
         rows.append(row)
         out.parent.mkdir(parents=True, exist_ok=True)
