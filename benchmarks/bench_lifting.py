@@ -12,12 +12,14 @@ repeats; `ratio` is wall_s against the default variant of the same run.
 from __future__ import annotations
 
 import argparse
+import functools
 import statistics
 import time
 from pathlib import Path
 
 import pandas as pd
 
+from predyn.predict.assembled import AssembledNLP
 from predyn.tasks.lifting import build_lifting_case, load_lifting_task
 from predyn.tasks.wholebody import named_trajectory
 from predyn.tasks.wholebody_run import cost_scales, solve_stages
@@ -30,21 +32,34 @@ VARIANTS = {
     "exact_cost_hessian": {"transcription": {"cost_hessian": "exact"}},
     "dynamics_at_quadrature": {"transcription": {"dynamic_constraints": "quadrature"}},
     "virtual_machine": {"transcription": {"compile": "none"}},  # Jacobians and Hessians not compiled
+    "hessian_ad": {},  # engine option, ENGINE below
 }
+# AssembledNLP options of a variant the lifting task file does not set: node Hessians by
+# AD of the whole node function (before issue 19) instead of the chain rule through the
+# inverse dynamics
+ENGINE = {"hessian_ad": {"hessian": "ad"}}
 
 
 def run_case(task, variant, overrides):
-    t0 = time.perf_counter()
-    setup = build_lifting_case(task, "box_9kg", root=ROOT, overrides=overrides)
+    t0, c0 = time.perf_counter(), time.process_time()
+    init = AssembledNLP.__init__
+    if variant in ENGINE:
+        AssembledNLP.__init__ = functools.partialmethod(init, **ENGINE[variant])
+    try:
+        setup = build_lifting_case(task, "box_9kg", root=ROOT, overrides=overrides)
+    finally:
+        AssembledNLP.__init__ = init
     stages = solve_stages(setup)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     st = dict(stages)
     ok = all(r["success"] for _, r in stages)
     return setup, stages, {
         "case": "box_9kg", "variant": variant, "n_variables": setup.nlp.n_variables, "n_constraints": setup.nlp.n_constraints,
         "build_s": setup.build_s, "solve_s": st["feasible"]["solve_s"] + st["optimal"]["solve_s"],
         "iterations": f"{st['feasible']['iterations']}+{st['optimal']['iterations']}",
-        "status": st["optimal"]["status"] if ok else f"{st['feasible']['status']} / {st['optimal']['status']}", "wall_s": wall}
+        "status": st["optimal"]["status"] if ok else f"{st['feasible']['status']} / {st['optimal']['status']}", "wall_s": wall,
+        "cpu_s": cpu, "objective": st["optimal"]["objective"],
+        "optimal_t_hess_l_s": st["optimal"].get("timing", {}).get("t_hess_l_s", float("nan"))}
 
 
 def pareto_point(setup, stages, w1=0.2):
@@ -66,8 +81,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeats", type=int, default=1)
     ap.add_argument("--variants", default=",".join(VARIANTS))
+    ap.add_argument("--task", default=str(TASK))
     args = ap.parse_args(argv)
-    task = load_lifting_task(TASK)
+    task = load_lifting_task(args.task)
     rows = []
     for variant in args.variants.split(","):
         runs = []
@@ -77,7 +93,7 @@ def main(argv=None):
             if variant == "default":
                 rows.append(pareto_point(setup, stages))
         med = dict(runs[0])
-        for key in ("build_s", "solve_s", "wall_s"):
+        for key in ("build_s", "solve_s", "wall_s", "cpu_s"):
             med[key] = statistics.median(r[key] for r in runs)
         rows.append(med)
     df = pd.DataFrame(rows)
