@@ -292,3 +292,19 @@ def test_walking_split_nodes_compose_and_match_ad():
         blk = hs[k * n_y : (k + 1) * n_y, k * n_y : (k + 1) * n_y]
         ref = np.asarray(ca.densify(ad(Yv[:, k], p, Sv[0, k], Lv[:, k])))
         np.testing.assert_allclose(blk, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
+
+
+def test_node_cache_prunes_least_recently_used(tmp_path):
+    import os
+
+    from predyn.predict.node_cache import prune
+
+    for k in range(5):
+        lib = tmp_path / f"f{k}_key.so"
+        lib.write_bytes(b"x" * 300_000)
+        lib.with_suffix(".json").write_text("{}")
+        os.utime(lib, (1000.0 + k, 1000.0 + k))
+    assert prune(tmp_path, max_mb=2.0) == 0  # 1.5 MB: under the limit
+    assert prune(tmp_path, max_mb=1.25) == 2  # to at most 1 MB: the two oldest go
+    assert sorted(p.name for p in tmp_path.glob("*.so")) == ["f2_key.so", "f3_key.so", "f4_key.so"]
+    assert not (tmp_path / "f0_key.json").exists()

@@ -210,7 +210,7 @@ class NativeFunctions:
         if self.compiler is None:
             return self._build(build)
         from predyn.dynamics.compiled import compile_function
-        from predyn.predict.node_cache import derived_key
+        from predyn.predict.node_cache import derived_key, prune, touch
 
         d = self.directory()
         if not self._persistent:  # private directory: compile only what pays back in one run
@@ -229,6 +229,7 @@ class NativeFunctions:
                 out = ca.external(name, str(lib))
                 self.compiled += 1
                 self.cache_hits += 1
+                touch(lib)
                 return out
             except Exception:  # damaged entry (a truncated file): rebuilt below
                 lib.unlink(missing_ok=True)
@@ -243,6 +244,7 @@ class NativeFunctions:
         finally:
             self.compile_s += time.perf_counter() - t0
         self.compiled += 1
+        prune(d)
         return out
 
     def _build(self, build):

@@ -23,7 +23,10 @@ as before), else the directory of an active `nlp_cache` block, else
 `<project>/.cache/predyn/node_functions` for a source checkout (`.cache/` is git-ignored),
 else the user cache (`$XDG_CACHE_HOME` or `~/.cache`)`/predyn/node_functions`.
 Libraries are written atomically (predyn.dynamics.compiled.compile_function); a damaged
-one that does not load is rebuilt. Delete the directory to reclaim its space.
+one that does not load is rebuilt. A hit refreshes the entry's modification time; after
+a compile, the least recently used entries are deleted while the directory holds more
+than `$PREDYN_CACHE_MAX_MB` (default 1000) MB (every change of the deriving code makes new
+keys, so old entries are left behind). Delete the directory to reclaim all of its space.
 """
 
 from __future__ import annotations
@@ -37,11 +40,12 @@ from pathlib import Path
 
 import casadi as ca
 
-__all__ = ["OFF", "cache_root", "compiler_id", "derived_key"]
+__all__ = ["OFF", "cache_root", "compiler_id", "derived_key", "prune", "touch"]
 
 FORMAT = 1  # bump when the layout of an entry changes
 OFF = ("", "0", "off", "none", "false", "no")
 SUBDIR = "node_functions"
+DEFAULT_MAX_MB = 1000.0
 
 
 def _project_root():
@@ -107,3 +111,44 @@ def derived_key(source: ca.Function, kind: str, recipe: str, compiler: str, flag
         h.update(part.encode("utf-8"))
         h.update(b"\0")
     return h.hexdigest()[:32]
+
+
+def touch(lib):
+    """Mark a library as used now (least-recently-used pruning)."""
+    try:
+        os.utime(lib)
+    except OSError:
+        pass
+
+
+def prune(root, max_mb=None):
+    """Delete the least recently used libraries (and their .json) of `root` until it holds
+    at most 80 % of `max_mb` MB, when it holds more than `max_mb`. Returns the number of
+    entries deleted."""
+    if max_mb is None:
+        try:
+            max_mb = float(os.environ.get("PREDYN_CACHE_MAX_MB", DEFAULT_MAX_MB))
+        except ValueError:
+            max_mb = DEFAULT_MAX_MB
+    entries = []
+    for lib in Path(root).glob("*.so"):
+        try:
+            st = lib.stat()
+        except OSError:
+            continue
+        entries.append((st.st_mtime, st.st_size, lib))
+    total = sum(e[1] for e in entries)
+    if total <= max_mb * 1e6:
+        return 0
+    removed = 0
+    for _, size, lib in sorted(entries):
+        if total <= 0.8 * max_mb * 1e6:
+            break
+        for path in (lib, lib.with_suffix(".json")):
+            try:
+                path.unlink()
+            except OSError:
+                pass
+        total -= size
+        removed += 1
+    return removed
