@@ -15,6 +15,8 @@ Variants (over the task file's settings):
   hessian_ad        the node Hessians and Jacobians by AD of the whole node function (the
                     engine before issue 19) instead of the chain rule through the inverse
                     dynamics
+  opt_monotone      monotone barrier update in the optimal stage
+  mumps_amf         MUMPS's AMF ordering instead of METIS
   id_jacobian_closed_form  the inverse dynamics' Jacobian in closed form
                     (SpatialDynamics.id_derivatives) instead of AD, in the split Hessian
                     and, through the chain rule, in the constraint Jacobian
@@ -64,6 +66,10 @@ VARIANTS = {
     "hessian_ad": {"transcription": {"hessian": "ad", "id_jacobian": "ad"}},
     # the inverse dynamics' Jacobian in closed form (id_derivatives) instead of AD
     "id_jacobian_closed_form": {"transcription": {"id_jacobian": "closed_form"}},
+    # fewer optimal iterations, measured on another local optimum (issue 19: 61 -> 49
+    # iterations, J +1.6 %); AMF ordering: cheaper factorizations, also another optimum
+    "opt_monotone": {"ipopt_optimal": {"mu_strategy": "monotone"}},
+    "mumps_amf": {"ipopt": {"mumps_pivot_order": 2}},
 }
 
 
