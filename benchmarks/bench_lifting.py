@@ -33,6 +33,7 @@ VARIANTS = {
     "dynamics_at_quadrature": {"transcription": {"dynamic_constraints": "quadrature"}},
     "virtual_machine": {"transcription": {"compile": "none"}},  # Jacobians and Hessians not compiled
     "hessian_ad": {},  # engine option, ENGINE below
+    "mumps_pivtol": {"ipopt": {"mumps_pivtol": 1.0e-8}},  # MUMPS pivot tolerance 1e-8 (IPOPT's default 1e-6)
 }
 # AssembledNLP options of a variant the lifting task file does not set: node Hessians by
 # AD of the whole node function (before issue 19) instead of the chain rule through the

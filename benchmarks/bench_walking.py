@@ -17,6 +17,8 @@ Variants (over the task file's settings):
                     dynamics
   opt_monotone      monotone barrier update in the optimal stage
   mumps_amf         MUMPS's AMF ordering instead of METIS
+  mumps_pivtol      MUMPS pivot tolerance 1e-8 instead of 1e-6
+  mumps_pivtol_noperm  and no permuting scaling (mumps_permuting_scaling 0)
   id_jacobian_closed_form  the inverse dynamics' Jacobian in closed form
                     (SpatialDynamics.id_derivatives) instead of AD, in the split Hessian
                     and, through the chain rule, in the constraint Jacobian
@@ -70,6 +72,11 @@ VARIANTS = {
     # iterations, J +1.6 %); AMF ordering: cheaper factorizations, also another optimum
     "opt_monotone": {"ipopt_optimal": {"mu_strategy": "monotone"}},
     "mumps_amf": {"ipopt": {"mumps_pivot_order": 2}},
+    # MUMPS's pivot tolerance 1e-8 (IPOPT's default 1e-6): measured (issue 19) the same
+    # optimum (1.5e-10) with 25 instead of 39 feasibility iterations; without the
+    # permuting scaling as well
+    "mumps_pivtol": {"ipopt": {"mumps_pivtol": 1.0e-8}},
+    "mumps_pivtol_noperm": {"ipopt": {"mumps_pivtol": 1.0e-8, "mumps_permuting_scaling": 0}},
 }
 
 
