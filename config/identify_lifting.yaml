@@ -27,7 +27,7 @@ identify:
     start: {effort: 0.1, effort_legs: 0.05, effort_trunk: 0.05, stability: 0.8}
     train: [{trial: stoop1}]
     test: [{trial: stoop2}]
-    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 45}
+    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 25}
   - name: stoop_fold2
     description: "millard2017_stoop: effort + leg and trunk efforts + stability, fitted to stoop2, tested on stoop1"
     task: config/tasks/lifting.yaml
@@ -42,4 +42,4 @@ identify:
     start: {effort: 0.1, effort_legs: 0.05, effort_trunk: 0.05, stability: 0.8}
     train: [{trial: stoop2}]
     test: [{trial: stoop1}]
-    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 45}
+    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 25}
