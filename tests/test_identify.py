@@ -233,3 +233,29 @@ def test_a_measured_walk_as_reference(tmp_path):
     assert ref.mean["pelvic_tilt"] == pytest.approx(10.0)
     # band mean +- 1.96 SD of (-2, 0, 2): SD 2
     assert (ref.upper["pelvic_tilt"] - ref.mean["pelvic_tilt"]) == pytest.approx(1.96 * 2.0)
+
+
+def test_fit_makes_one_prediction_per_weight_set_and_conditions():
+    """Train and test references of the same conditions share one solve per weight set
+    (a second solve from another warm start may end elsewhere); other conditions get
+    their own."""
+    from types import SimpleNamespace
+
+    from predyn.identify.stage import fit_tables
+
+    pct = np.linspace(0.0, 100.0, 11)
+    calls = []
+
+    class Fake:
+        def predict(self, w, params):
+            calls.append((dict(w), dict(params or {})))
+            return {"a": pct * w["x"] + sum(np.sum(v) for v in (params or {}).values())}, {"success": True, "status": "ok"}
+
+    ref = lambda name, params=None: SimpleNamespace(name=name, pct=pct, mean={"a": pct * 0.5}, lower=None, upper=None,  # noqa: E731
+                                                    params=params)
+    train, test = [ref("t1")], [ref("t2"), ref("loaded", {"load": np.array([20.0])})]
+    fit, err = fit_tables(Fake(), ["a"], {"default": {"x": 1.0}, "identified": {"x": 0.5}}, train, test)
+    assert len(calls) == 4  # (default, identified) x (no load, 20 N load)
+    assert err[("identified", "train")] == pytest.approx(0.0)
+    rows = {(r["trial"], r["weights"]): r["rms"] for r in fit}
+    assert rows[("t2", "identified")] == pytest.approx(0.0) and rows[("loaded", "identified")] == pytest.approx(20.0)

@@ -51,6 +51,32 @@ def _weights(entry, field, names, fallback):
     return normalise({n: w[n] for n in names})
 
 
+def fit_tables(pred, dets, weights, train, test, progress=None):
+    """fit.parquet rows and the RMS errors {(label, role): deg} of each weight set
+    {label: weights} against the training and test references. A prediction is made once
+    per weight set and reference conditions (`params`) and shared by every reference with
+    those conditions: a trial that tests the training trial's own task must see the same
+    solve, not a second one from another warm start (which may end elsewhere, or fail)."""
+    progress = progress or (lambda m: None)
+    fit, errors, made = [], {}, {}
+    for label, w in weights.items():
+        for role, refs in (("train", train), ("test", test)):
+            curves = {}
+            for r in refs:
+                key = (label, repr(sorted((r.params or {}).items())))
+                if key not in made:
+                    made[key] = pred.predict(w, r.params)
+                c, info = made[key]
+                if not info["success"]:
+                    progress(f"fit at the {label} weights, {r.name}: the prediction failed ({info['status']})")
+                    c = {d: np.full(len(r.pct), np.nan) for d in dets}
+                curves[r.name] = c
+                fit += fit_rows(c, r, [d for d in dets if d in r.mean], role, label)
+            common = [d for d in dets if all(d in r.mean for r in refs)]
+            errors[(label, role)] = rms_loss(curves, refs, common) if refs and common else float("nan")
+    return fit, errors
+
+
 def run(entry, files=None, data_dir=None, mocap_trials=None, root=".", progress=None):
     """Returns {weights, history, fit: (DataFrame, units)}, metadata, and a summary row
     (task, name, n_weights, n_inner_solves, wall_s, build_s, loss_default, loss_identified,
@@ -88,19 +114,7 @@ def run(entry, files=None, data_dir=None, mocap_trials=None, root=".", progress=
     res = bilevel.identify(pred, names, train, dets, start, entry.get("optimizer"), progress)
     ident = res["weights"]
 
-    fit, errors = [], {}
-    for label, w in (("default", default), ("identified", ident)):
-        for role, refs in (("train", train), ("test", test)):
-            curves = {}
-            for r in refs:
-                c, info = pred.predict(w, r.params)
-                if not info["success"]:
-                    progress(f"fit at the {label} weights, {r.name}: the prediction failed ({info['status']})")
-                    c = {d: np.full(len(r.pct), np.nan) for d in dets}
-                curves[r.name] = c
-                fit += fit_rows(c, r, [d for d in dets if d in r.mean], role, label)
-            common = [d for d in dets if all(d in r.mean for r in refs)]
-            errors[(label, role)] = rms_loss(curves, refs, common) if refs and common else float("nan")
+    fit, errors = fit_tables(pred, dets, {"default": default, "identified": ident}, train, test, progress)
     wall = time.perf_counter() - t0
     summary = {
         "task": pred.task, "name": entry["name"], "engine": pred.engine, "n_weights": len(names),
