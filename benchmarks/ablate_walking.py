@@ -110,6 +110,10 @@ VARIANTS = {
     "step_0.5": lambda d: {**d, "gait": {**d["gait"], "step_length_m": 0.5, "speed_m_s": 1.0}},
     # a diagnosis, not a model: the pelvis held to the normal range; the effort by DOF then
     # shows what the large rotation saves
+    # a diagnosis: the pelvis's tilt held within 3 deg of the model's home posture (the
+    # ASIS-PSIS plane 9.9 deg anterior); the effort by DOF shows what the anterior tilt saves
+    "tilt_held": lambda d: _terms(d, add=[{"type": "dof_value", "mode": "path", "dof": "pelvis_tilt", "value": 0.0,
+                                           "tolerance": 3.0, "unit": "deg"}]),
     "pelvis_held": lambda d: _terms(d, add=[{"type": "dof_value", "mode": "path", "dof": "pelvis_rotation", "value": 0.0,
                                              "tolerance": 6.0, "unit": "deg"}]),
 }
