@@ -1,5 +1,6 @@
-"""Terms of the realism work (issue 17): the ground's vertical free moment bounded by
-torsional friction, and minimum distances between the legs in the ground plane.
+"""Terms of the realism work (issue 17; docs/realism.md has what each changed): the
+ground's vertical free moment bounded by torsional friction, minimum distances between
+the legs in the ground plane, the effort on joint moment vectors, segments near vertical.
 Registered in predyn.predict.terms.TERMS (the catalogue's one registry)."""
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ import numpy as np
 
 from predyn.predict.terms import JointTorques, Term, _common
 
-__all__ = ["FreeMoment", "PointDistance", "JointMoments", "ball_joint_groups", "GAIT_TERMS"]
+__all__ = ["FreeMoment", "PointDistance", "JointMoments", "SegmentInclination", "ball_joint_groups", "GAIT_TERMS"]
 
 
 @dataclass
@@ -19,8 +20,9 @@ class FreeMoment(Term):
     """Each supporting foot's vertical free moment (the two-step GRF's m_y share) held by
     torsional friction: |m_y| <= c F_y, rows c F_y - m_y >= 0 and c F_y + m_y >= 0 (N m,
     scaled by body weight x 1 m). c (m, `max_ratio_m`) is the torsional friction's lever
-    arm, a task parameter (docs/realism.md probes 0.003 and 0.01 m). Without it the ground pays for any yaw momentum and nothing rewards arm swing (Park
-    2008, J Biomech 41:1417; Collins et al. 2009, Proc R Soc B 276:3679)."""
+    arm, a task parameter (walking: 0.01 m). Without it the ground pays for any yaw
+    momentum and nothing rewards arm swing (Park 2008, J Biomech 41:1417; Collins et al.
+    2009, Proc R Soc B 276:3679)."""
 
     needs_dynamics = True
     kind = "free_moment"
