@@ -149,7 +149,9 @@ def test_summary_and_warm_start_by_name(step):
     # the grid checks: ZMP share as the table's, |tau| / limit from the task file's limits
     assert opt["zmp_inside_share"] == pytest.approx(zmp_table(ev)["inside"].mean())
     jt = next(t for t in setup.terms if t.kind == "joint_torques" and t.mode == "path")
-    ratio = np.abs(ev["tau"][setup.body.actuated]) / np.asarray(jt.limits)[:, None]
+    # the limits bound the active torques: net less passive (the numeric passive model)
+    passive = np.column_stack([setup.body.passive.torque(ev["q"][:, k], ev["qd"][:, k]) for k in range(ev["q"].shape[1])])
+    ratio = np.abs((ev["tau"] - passive)[setup.body.actuated]) / np.asarray(jt.limits)[:, None]
     assert opt["max_torque_limit_ratio"] == pytest.approx(ratio.max())
     assert opt["max_torque_limit_ratio_dof"] == jt.dof_names[int(np.argmax(ratio.max(axis=1)))]
     # held at the constraint points; between them within 2 %

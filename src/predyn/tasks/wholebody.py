@@ -359,14 +359,15 @@ class WholeBodySetup:
     def summary_measures(self, ev):
         """Checks of a solved stage on the profile grid (summary columns): the share of
         points with the ZMP inside its phase's polygon, the smallest margin, and the
-        largest |tau| / torque limit over the actuated DOFs (the limits are held at the
-        constraint points only) with its DOF."""
+        largest |active torque| / torque limit over the actuated DOFs (the limits are held at
+        the constraint points only) with its DOF."""
         from predyn.tasks.wholebody_run import zmp_checks
 
         out = zmp_checks(ev)
         if "torque_limit" in self.params:
             act = self.body.actuated
-            ratio = np.abs(ev["tau"][act]) / np.asarray(ev["p"][self.params.slice("torque_limit")])[:, None]
+            # the limits bound the active torques (the net ones less the passive moments)
+            ratio = np.abs(ev["tau_active"][act]) / np.asarray(ev["p"][self.params.slice("torque_limit")])[:, None]
             k = int(np.argmax(np.max(ratio, axis=1)))
             out.update(max_torque_limit_ratio=float(ratio.max()), max_torque_limit_ratio_dof=self.model.dof_names[act[k]])
         return out
