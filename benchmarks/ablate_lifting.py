@@ -15,9 +15,7 @@ shows what that does. Prints a table and writes results/benchmarks/lifting_ablat
 from __future__ import annotations
 
 import argparse
-import copy
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -28,6 +26,7 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
+from variant_task import variant_task  # noqa: E402
 from predyn.io import read_table, write_table  # noqa: E402
 from predyn.tasks.lifting import build_lifting_case, load_lifting_task  # noqa: E402
 from predyn.tasks.wholebody_run import evaluate_grid, grf_table, profiles_table, solve_stages  # noqa: E402
@@ -89,12 +88,7 @@ def trials_input(config_path=REPO / "config" / "config.yaml", data_dir=REPO.pare
 
 
 def run_variant(name, fn, case, trials):
-    base = yaml.safe_load((REPO / "config" / "tasks" / "lifting.yaml").read_text())
-    d = fn(copy.deepcopy(base))
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "lifting.yaml"
-        path.write_text(yaml.safe_dump(d, sort_keys=False))
-        task = load_lifting_task(path)
+    with variant_task(REPO / "config" / "tasks" / "lifting.yaml", fn, load_lifting_task) as task:
         t0 = time.perf_counter()
         setup = build_lifting_case(task, case, root=REPO)
         stages = dict(solve_stages(setup))

@@ -17,19 +17,17 @@ variant changes physics or a cost normaliser to a cited value, and its effect is
 from __future__ import annotations
 
 import argparse
-import copy
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
+from variant_task import variant_task  # noqa: E402
 from predyn.io import write_table  # noqa: E402
 from predyn.tasks.wholebody import build_wholebody_case, load_wholebody_task  # noqa: E402
 from predyn.tasks.wholebody_run import evaluate_grid, grf_table, profiles_table, solve_stages, zmp_checks  # noqa: E402
@@ -120,12 +118,7 @@ VARIANTS = {
 
 
 def run_variant(name, fn, case, data_dir, seed=None, noise=0.03):
-    base = yaml.safe_load((REPO / "config" / "tasks" / "walking.yaml").read_text())
-    d = fn(copy.deepcopy(base))
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "walking.yaml"
-        path.write_text(yaml.safe_dump(d, sort_keys=False))
-        task = load_wholebody_task(path)
+    with variant_task(REPO / "config" / "tasks" / "walking.yaml", fn, load_wholebody_task) as task:
         t0 = time.perf_counter()
         setup = build_wholebody_case(task, case, root=REPO, data_dir=data_dir)
         start = None

@@ -10,9 +10,18 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from predyn.errors import InputError
 from predyn.predict.terms import JointTorques, Term, _common
 
 __all__ = ["FreeMoment", "PointDistance", "JointMoments", "SegmentInclination", "ball_joint_groups", "GAIT_TERMS"]
+
+
+def _check_points(ctx, points, kind):
+    """Each {field: point name} a point of the model, else an InputError naming the field."""
+    names = {p.name for p in ctx.model.points}
+    for where, n in points.items():
+        if n not in names:
+            raise InputError(ctx.path, f"terms.{kind}.{where}", f"a point of model {ctx.model.name}", n)
 
 
 @dataclass
@@ -67,13 +76,8 @@ class PointDistance(Term):
 
     @classmethod
     def from_spec(cls, spec, ctx):
-        names = {p.name for p in ctx.model.points}
-        for k, p in enumerate(spec["pairs"]):
-            for end in ("a", "b"):
-                if p[end] not in names:
-                    from predyn.errors import InputError
-
-                    raise InputError(ctx.path, f"terms.point_distance.pairs.{k}.{end}", f"a point of model {ctx.model.name}", p[end])
+        _check_points(ctx, {f"pairs.{k}.{end}": p[end] for k, p in enumerate(spec["pairs"]) for end in ("a", "b")},
+                      "point_distance")
         axes = tuple("xyz".index(a) for a in spec.get("axes", ["x", "z"]))
         return cls(**_common(spec), pairs=tuple((p["a"], p["b"], float(p["min_m"])) for p in spec["pairs"]), axes=axes)
 
@@ -173,13 +177,8 @@ class SegmentInclination(Term):
 
     @classmethod
     def from_spec(cls, spec, ctx):
-        names = {p.name for p in ctx.model.points}
-        for k, seg in enumerate(spec["segments"]):
-            for e, n in enumerate(seg):
-                if n not in names:
-                    from predyn.errors import InputError
-
-                    raise InputError(ctx.path, f"terms.segment_inclination.segments.{k}.{e}", f"a point of model {ctx.model.name}", n)
+        _check_points(ctx, {f"segments.{k}.{e}": n for k, seg in enumerate(spec["segments"]) for e, n in enumerate(seg)},
+                      "segment_inclination")
         return cls(**_common(spec), segments=tuple(tuple(s) for s in spec["segments"]), max_deg=float(spec.get("max_deg", 10.0)))
 
     def value(self, nodes):
