@@ -193,7 +193,7 @@ def write_recording(
     extra = {str(k): _as_2d(f"extra_scalars[{k!r}]", v, N, 1)[:, 0] for k, v in (extra_scalars or {}).items()}
     props = {str(k): str(v) for k, v in (properties or {}).items()}
     if force_scale is None:
-        weight = model.total_mass * float(np.linalg.norm(model.gravity))
+        weight = model.total_mass * model.gravity_magnitude
         force_scale = 1.0 / weight if weight > 0 else 1e-3
     if recording_id is None:
         recording_id = recording_id_for(path, model, props)

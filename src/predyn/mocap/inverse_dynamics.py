@@ -308,7 +308,7 @@ def plate_load(res, body_mass_kg):
     """(N,) vertical force the plates apply to both feet, in body weights: well below 1 in
     single-support frames means a foot stands off the plates (its reaction is missing, the
     residuals and that leg's moments are not meaningful there)."""
-    g = float(np.linalg.norm(res.model.gravity))
+    g = res.model.gravity_magnitude
     fy = sum(res.forces[f][:, 1] for f in FEET)
     return fy / (float(body_mass_kg) * g)
 
@@ -342,7 +342,7 @@ def residuals_table(res, body_mass_kg, height_m, g=None):
     import pandas as pd
 
     model = res.model
-    g = float(np.linalg.norm(model.gravity)) if g is None else float(g)
+    g = model.gravity_magnitude if g is None else float(g)
     bw = float(body_mass_kg) * g
     frames = []
     for i in range(res.n_virtual):
@@ -474,7 +474,7 @@ def moments_figure(res, body_mass_kg, title=""):
         ax.set_ylabel("N m/kg")
         ax.legend(fontsize=7, loc="upper right")
     ax = axes[3]
-    g = float(np.linalg.norm(res.model.gravity))
+    g = res.model.gravity_magnitude
     for i in range(res.n_virtual):
         j = res.model.joints[i]
         ax.plot(res.t, res.tau[:, i] / (body_mass_kg * g), lw=1, label=f"{j.name} ({'N m/N' if j.revolute else 'N/N'})")

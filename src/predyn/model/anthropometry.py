@@ -46,13 +46,13 @@ from pathlib import Path
 import numpy as np
 
 from predyn.errors import InputError
+from predyn.model.gravity import GRAVITY
 from predyn.model.skeleton import model_from_dict
 from predyn.schemas import read_yaml
 
 DATA_DIR = Path(__file__).resolve().parent / "data"
 SEGMENT_TABLE = DATA_DIR / "deleva1996.yaml"
 MODEL_DATA = DATA_DIR / "wholebody55.yaml"
-GRAVITY = [0.0, -9.8062, 0.0]
 SIDES = ("r", "l")
 
 # Anatomical joints: (stack, parent DOF, centre key, DOFs, link key). Sided entries are

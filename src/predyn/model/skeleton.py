@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from predyn.errors import InputError
+from predyn.model.gravity import STANDARD_GRAVITY
 from predyn.schemas import read_yaml, validate
 
 
@@ -89,7 +90,7 @@ class Skeleton:
     name: str
     joints: tuple
     points: tuple = ()
-    gravity: tuple = (0.0, -9.80665, 0.0)
+    gravity: tuple = (0.0, -STANDARD_GRAVITY, 0.0)
     description: str = ""
     source: str = ""
     digest: str = field(default="", compare=False)
@@ -103,6 +104,11 @@ class Skeleton:
             raise KeyError(
                 f"model {self.name}: no DOF group {name!r} (groups: {', '.join(self.dof_groups) or 'none'})"
             ) from None
+
+    @property
+    def gravity_magnitude(self):
+        """|gravity| in m/s^2 (body weight = total_mass * gravity_magnitude)."""
+        return float(np.linalg.norm(self.gravity))
 
     @property
     def ndof(self):
@@ -252,7 +258,7 @@ def model_from_dict(data, file="<dict>"):
         name=data["name"],
         joints=tuple(joints),
         points=tuple(points),
-        gravity=tuple(float(g) for g in data.get("gravity", (0.0, -9.80665, 0.0))),
+        gravity=tuple(float(g) for g in data.get("gravity", (0.0, -STANDARD_GRAVITY, 0.0))),
         description=data.get("description", ""),
         source=data.get("source", ""),
         digest=digest,

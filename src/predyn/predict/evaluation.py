@@ -143,7 +143,7 @@ class Body:
         self.actuated = [i for i, j in enumerate(model.joints) if not _virtual(model, i)]
         self.virtual = [i for i in range(model.ndof) if i not in self.actuated]
         self.mass = float(model.total_mass)
-        self.gravity = float(np.linalg.norm(model.gravity))  # m/s^2
+        self.gravity = model.gravity_magnitude  # m/s^2
 
     def full(self, active_values, frozen=None):
         """Full (n,) vector (SX) of active values with frozen DOFs as constants."""

@@ -352,7 +352,7 @@ class Friction(Term):
 
     def value(self, nodes):
         d = nodes[0]
-        bw = d.body.mass * 9.8062
+        bw = d.body.mass * d.body.gravity
         rows = []
         for s in d.phase.supports:
             f = d.grf[s.side][0] / bw
@@ -360,7 +360,7 @@ class Friction(Term):
         return ca.vertcat(*rows)
 
     def bounds(self, nodes):
-        return 0.0, np.inf, nodes[0].body.mass * 9.8062
+        return 0.0, np.inf, nodes[0].body.mass * nodes[0].body.gravity
 
 
 @dataclass

@@ -13,7 +13,6 @@ import pandas as pd
 from predyn.predict.evaluation import NodeData
 from predyn.tasks.wholebody_run import zmp_checks
 
-G = 9.8062
 LIFT_DETERMINANTS = (("hip_flexion_r", "hip flexion"), ("knee_flexion_r", "knee flexion"), ("ankle_dorsiflexion_r", "ankle dorsiflexion"),
                      ("spine*_flexion", "trunk flexion (sum of spine flexions)"), ("shoulder_flexion_r", "shoulder flexion"),
                      ("elbow_flexion_r", "elbow flexion"))
@@ -88,7 +87,7 @@ def grip_errors(setup, ev):
 
 def summary_measures(setup, ev):
     """The done-when checks of a solved stage on the profile grid."""
-    bw = setup.body.mass * G
+    bw = setup.body.mass * setup.body.gravity
     dist, where = clearance(setup, ev)
     from predyn.predict.carried import moment_on_grid
 
@@ -158,7 +157,7 @@ def lifting_figures(setup, ev, rows, directory):
     title = f"{setup.task.name}/{setup.name}: {status.get('optimal', '')}"
     dyn, pnames = setup.body.dyn, setup.body.point_names
     pct = 100.0 * ev["t"] / ev["t"][-1]
-    bw = setup.body.mass * G
+    bw = setup.body.mass * setup.body.gravity
 
     fig = Figure(figsize=(11, 4))
     ax = fig.add_subplot(111)

@@ -58,7 +58,7 @@ def walking_figures(setup, ev, rows, directory):
     title = f"{setup.task.name}/{setup.name}: {status.get('optimal', '')}"
     model, dyn = setup.model, setup.body.dyn
     names = model.dof_names
-    bw = setup.body.mass * 9.8062
+    bw = setup.body.mass * setup.body.gravity
 
     # stick diagram (sagittal view), one figure every 10 % of the step
     fig = Figure(figsize=(10, 4))

@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from predyn.errors import InputError
-from predyn.tasks.wholebody import G, LB_TO_KG
+from predyn.tasks.wholebody import LB_TO_KG
 
 PARAMETERS = {"backpack_lb": "lb", "knee_flexion_max_deg": "deg", "body_percentile": "%"}
 
@@ -149,7 +149,7 @@ def apply_parameter(setup, parameter, value):
     if parameter == "backpack_lb":
         if "backpack" not in setup.body.load_names:
             raise InputError(setup.task.path, "loads", "a load named backpack for the backpack_lb parameter")
-        return {"load:backpack": [0.0, -value * LB_TO_KG * G, 0.0]}
+        return {"load:backpack": [0.0, -value * LB_TO_KG * setup.body.gravity, 0.0]}
     if parameter == "body_percentile":
         return {}  # the build's body (point_overrides)
     if parameter == "knee_flexion_max_deg":

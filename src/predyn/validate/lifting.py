@@ -54,6 +54,7 @@ import numpy as np
 import pandas as pd
 
 from predyn.errors import InputError
+from predyn.model.gravity import G  # the wholebody model's gravity (m/s^2)
 from predyn.validate.bands import KEY_FRAMES, r2_keyframes, share_inside
 from predyn.validate.walking import integral_sq_error
 
@@ -83,7 +84,6 @@ __all__ = [
     "main",
 ]
 
-G = 9.8062  # the wholebody model's gravity (m/s^2)
 MILLARD_DIR = Path("mocap_lifting") / "millard2017_stoop"
 DETERMINANTS = (
     "hip_flexion",

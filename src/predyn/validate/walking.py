@@ -37,6 +37,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from predyn.model.gravity import G  # the wholebody model's gravity (m/s^2): body weight = m G
 from predyn.validate.bands import KEY_FRAMES, r2_keyframes, share_inside
 from predyn.validate.normative import read_schwartz2008
 
@@ -53,7 +54,6 @@ __all__ = [
     "integral_sq_error",
 ]
 
-G = 9.8062  # the wholebody model's gravity (m/s^2): body weight = m G
 
 # quantity -> (model DOF of the left side or pelvis, sign)
 ANGLES = {

@@ -26,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from predyn.model.gravity import G
 from predyn.validate.bands import KEY_FRAMES
 from predyn.validate.walking import ANGLES, GRF, MOMENTS, QUANTITY_UNITS, compare_curves
 
@@ -108,7 +109,7 @@ def _normalize(t, y, t0, t1, n):
 
 
 def measured_curves(
-    cycles, cycle_list, moments=None, grf=None, mass_kg=None, gravity=9.8062, n=101, min_plate_fraction=0.9, log=None
+    cycles, cycle_list, moments=None, grf=None, mass_kg=None, gravity=G, n=101, min_plate_fraction=0.9, log=None
 ):
     """Long DataFrame (foot, cycle, pct, quantity, value, unit) of a measured trial in the
     predicted quantities' names, signs and units, plus a list of notes (cycles left out).
