@@ -12,7 +12,8 @@ import pytest
 from predyn.errors import InputError
 from predyn.model import load_model
 from predyn.predict.gait_terms import FreeMoment, PointDistance
-from predyn.predict.terms import TERMS, TermContext, term_schema
+from predyn.predict.catalogue import TERMS, term_schema
+from predyn.predict.term_base import TermContext
 
 from conftest import REPO
 

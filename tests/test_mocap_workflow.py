@@ -17,7 +17,9 @@ import yaml
 from predyn.errors import InputError
 from predyn.io import read_table
 from predyn.mocap import workflow as wf
+from predyn.mocap.ik import trial_ik_settings
 from predyn.model import load_model
+from predyn.validate import determinants as vd
 
 from conftest import MODELS, REPO
 
@@ -91,7 +93,7 @@ def test_synthetic_trial_outputs_and_recovery(synthetic_run):
     assert set(cyc["determinant"]) >= {"hip_flexion_r", "knee_flexion_l", "pelvic_tilt", "pelvic_rotation"}
     assert cyc.groupby(["foot", "cycle", "determinant"]).size().eq(101).all()
     dets, dunits, _ = read_table(d / "determinants.parquet")
-    assert set(dets["determinant"]) == set(wf.DETERMINANTS_WALKING)
+    assert set(dets["determinant"]) == set(vd.DETERMINANTS_WALKING)
     # one cycle per foot at least (kinematic events, 2 synthetic cycles)
     assert set(cyc["foot"]) == {"r", "l"}
     # the unfilled 0.3 s toe-marker gap: its frames are invalid, no cycle crosses it
@@ -111,26 +113,26 @@ def test_determinant_conventions():
     q = np.tile(model.neutral, (3, 1))
     q[1, names.index("hip_flexion_r")] = np.radians(30)
     q[2, names.index("pelvis_tilt")] = np.radians(-10)  # pelvis front down = anterior tilt
-    d = wf.determinants(model, q, "lifting")
-    t0 = wf.pelvis_asis_psis_tilt(model)
+    d = vd.determinants(model, q, "lifting")
+    t0 = vd.pelvis_asis_psis_tilt(model)
     assert 5 < t0 < 15  # the model's ASIS-PSIS line at home (PSIS above ASIS)
     assert d["hip_flexion_r"][1] - d["hip_flexion_r"][0] == pytest.approx(
         30 - 3.5, abs=1e-9
     )  # neutral hip flexion 3.5 deg
     assert d["pelvic_tilt"][2] - d["pelvic_tilt"][0] == pytest.approx(10.0)
     assert d["pelvic_tilt"][0] == pytest.approx(t0)
-    m = wf.determinants(model, q, "walking", pelvis_reference="model")
+    m = vd.determinants(model, q, "walking", pelvis_reference="model")
     assert m["pelvic_tilt"][0] == pytest.approx(0.0) and "trunk_flexion" not in m
-    assert set(d) == set(wf.DETERMINANTS_LIFTING)
+    assert set(d) == set(vd.DETERMINANTS_LIFTING)
     x = np.linspace(0, 3, 50)
     z = 0.02 * np.sin(2 * np.pi * x / 1.5)  # two whole periods: no trend
-    lat = wf.lateral_displacement(x, z)
+    lat = vd.lateral_displacement(x, z)
     assert np.allclose(lat, z - z.mean(), atol=2e-3)
 
 
 def test_ik_settings_merge_and_config_checks(config):
     mocap = config["mocap"]
-    s = wf.trial_ik_settings(mocap, "subject01_walk1", "opensim_subject01")
+    s = trial_ik_settings(mocap, "subject01_walk1", "opensim_subject01")
     assert "toe_flexion_r" in s["freeze"] and "wrist_flexion_r" in s["freeze"]
     assert s["couple"] and s["method"] == mocap["ik"]["defaults"]["method"]
     bad = {**mocap, "ik": {"defaults": {"method": "newton"}}}

@@ -17,7 +17,8 @@ from predyn.dynamics import make_dynamics
 from predyn.errors import InputError
 from predyn.model import load_model
 from predyn.predict.evaluation import Body, NodeData, Parameters
-from predyn.predict.terms import TERMS, TermContext, term_from_spec, term_schema
+from predyn.predict.catalogue import TERMS, term_from_spec, term_schema
+from predyn.predict.term_base import TermContext
 
 ROOT = Path(__file__).resolve().parents[1]
 DEG = np.pi / 180

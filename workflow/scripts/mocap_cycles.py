@@ -10,6 +10,7 @@ from predyn.io import config_hash, read_table, save_figure, write_table
 from predyn.mocap import workflow as wf
 from predyn.mocap.events import events_table
 from predyn.model import model_from_dict
+from predyn.validate.determinants import determinants_table
 
 sm = snakemake  # noqa: F821
 from predyn.io.script import start_log  # noqa: E402  (first: errors end as one line in the log)
@@ -51,7 +52,7 @@ if ev is None:
 write_table(sm.output.events, ev, {"time": "s", "foot": "", "event": "", "source": ""}, meta)
 write_table(
     sm.output.determinants,
-    wf.determinants_table(out["time"], out["determinants"], out["valid"]),
+    determinants_table(out["time"], out["determinants"], out["valid"]),
     {"time": "s", "determinant": "", "value": "deg (m for pelvic_lateral_displacement)", "unit": "", "valid": ""},
     meta,
 )

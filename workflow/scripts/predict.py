@@ -1,5 +1,5 @@
 """Snakemake adapter for the two prediction stages (rules `feasible` and `optimal`): one
-stage per job, through predyn.tasks.run.run_case (as the study rule)."""
+stage per job, through predyn.tasks.outputs.run_case (as the study rule)."""
 
 from predyn.io.script import start_log
 
@@ -8,7 +8,7 @@ start_log(sm)
 
 import sys  # noqa: E402
 
-from predyn.tasks.run import run_case  # noqa: E402
+from predyn.tasks.outputs import run_case  # noqa: E402
 
 
 def progress(msg):

@@ -1,5 +1,5 @@
 """Snakemake adapter for one case of a study (rule `study_case`): both prediction stages in
-one process, through the compiled-NLP cache and predyn.tasks.run.run_case (as the
+one process, through the compiled-NLP cache and predyn.tasks.outputs.run_case (as the
 prediction rules), written like the prediction rules' outputs."""
 
 from predyn.io.script import start_log
@@ -9,7 +9,7 @@ start_log(sm)
 
 import sys  # noqa: E402
 
-from predyn.tasks.run import run_case  # noqa: E402
+from predyn.tasks.outputs import run_case  # noqa: E402
 
 case = sm.params.case
 

@@ -81,6 +81,11 @@ def trial_files(spec, data_dir, project_dir):
     return files
 
 
+def trial_inputs(spec, data_dir, project_dir="."):
+    """{role: path string} of a trial's input files (for Snakemake inputs)."""
+    return {k: str(v) for k, v in trial_files(spec, data_dir, project_dir).items()}
+
+
 def load_trial(spec, data_dir, project_dir, model=None, defaults=None, config_file="<config>"):
     """Read a trial declared in the config; InputError naming the file and field on bad input."""
     name = spec.get("name", "<unnamed>")

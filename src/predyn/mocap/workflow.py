@@ -2,7 +2,7 @@
 study config declares, which of them have their data, the inputs of each rule, and the
 per-trial processing (scaling, IK, cycles). The rule files only call these. Determinants
 and comparisons live in predyn.validate (determinants, comparisons); IK settings in
-predyn.mocap.ik; the names below re-export them for existing callers.
+predyn.mocap.ik; a trial's input files in predyn.mocap.trials.
 
 Config (config/config.yaml), besides `mocap: defaults/trials` (schema
 workflow/schemas/mocap.schema.yaml) and `validate:` (validate.schema.yaml):
@@ -25,33 +25,11 @@ from pathlib import Path
 import numpy as np
 
 from predyn.errors import InputError
-from predyn.mocap.ik import IK_DEFAULTS, ik_settings, trial_ik_settings  # noqa: F401 (re-export)
-from predyn.validate.comparisons import (  # noqa: F401 (re-export: the validate rule's helpers)
-    RECOVERY_GROUP,
-    available_comparisons,
-    comparison_inputs,
-    comparisons,
-    filter_metrics,
-    foot_off_pct,
-    qik_sagittal,
-    run_comparison,
-    synthetic_recovery,
-)
-from predyn.validate.determinants import (  # noqa: F401 (re-export)
-    DETERMINANT_UNITS,
-    DETERMINANTS_LIFTING,
-    DETERMINANTS_WALKING,
-    determinants,
-    determinants_table,
-    lateral_displacement,
-    pelvis_asis_psis_tilt,
-    q_matrix,
-)
+from predyn.mocap.ik import trial_ik_settings
+from predyn.mocap.trials import trial_inputs
+from predyn.validate.determinants import DETERMINANT_UNITS, determinants, q_matrix
 
 __all__ = [
-    "IK_DEFAULTS",
-    "ik_settings",
-    "trial_ik_settings",
     "split_mocap_config",
     "check_mocap_extras",
     "mocap_trials",
@@ -59,12 +37,6 @@ __all__ = [
     "available_trials",
     "trial_inputs",
     "synthetic_outputs",
-    "DETERMINANTS_WALKING",
-    "DETERMINANTS_LIFTING",
-    "determinants",
-    "comparisons",
-    "available_comparisons",
-    "comparison_inputs",
 ]
 
 EXTRA_KEYS = ("ik", "scaling", "synthetic")
@@ -206,14 +178,6 @@ def trial_id_settings(mocap, trial_name):
 
 def trial_specs(mocap):
     return {t["name"]: t for t in mocap_trials(mocap)}
-
-
-def trial_inputs(spec, data_dir, project_dir="."):
-    """{role: path string} of a trial's input files (for Snakemake inputs)."""
-    from predyn.mocap.trials import trial_files
-
-    files = trial_files(spec, data_dir, project_dir)
-    return {k: str(v) for k, v in files.items()}
 
 
 def available_trials(mocap, data_dir, project_dir=".", log=None):

@@ -1,7 +1,7 @@
 """Terms of the realism work (issue 17; docs/realism.md has what each changed): the
 ground's vertical free moment bounded by torsional friction, minimum distances between
 the legs in the ground plane, the effort on joint moment vectors, segments near vertical.
-Registered in predyn.predict.terms.TERMS (the catalogue's one registry)."""
+Each registers itself in the catalogue (predyn.predict.catalogue)."""
 
 from __future__ import annotations
 
@@ -11,9 +11,10 @@ import casadi as ca
 import numpy as np
 
 from predyn.errors import InputError
-from predyn.predict.terms import JointTorques, Term, _common
+from predyn.predict.term_base import Term, _common, register
+from predyn.predict.terms import JointTorques
 
-__all__ = ["FreeMoment", "PointDistance", "JointMoments", "SegmentInclination", "ball_joint_groups", "GAIT_TERMS"]
+__all__ = ["FreeMoment", "PointDistance", "JointMoments", "SegmentInclination", "ball_joint_groups"]
 
 
 def _check_points(ctx, points, kind):
@@ -24,6 +25,7 @@ def _check_points(ctx, points, kind):
             raise InputError(ctx.path, f"terms.{kind}.{where}", f"a point of model {ctx.model.name}", n)
 
 
+@register
 @dataclass
 class FreeMoment(Term):
     """Each supporting foot's vertical free moment (the two-step GRF's m_y share) held by
@@ -58,6 +60,7 @@ class FreeMoment(Term):
         return [f"{s} {k}" for s in ("first", "second") for k in ("c Fy - m", "c Fy + m")][:n]
 
 
+@register
 @dataclass
 class PointDistance(Term):
     """Distances between pairs of points in chosen global axes (default x, z: the ground
@@ -122,6 +125,7 @@ def ball_joint_groups(model, dyn, actuated, tol=1e-9):
     return out
 
 
+@register
 @dataclass
 class JointMoments(JointTorques):
     """Active joint torques with each multi-DOF joint's torques replaced by its moment
@@ -161,6 +165,7 @@ class JointMoments(JointTorques):
         return self._powered(ca.vertcat(*[rows[i] for i in d.body.actuated]), nodes)
 
 
+@register
 @dataclass
 class SegmentInclination(Term):
     """Segments (each a pair of model points) within max_deg of the global vertical (Y):
@@ -194,6 +199,3 @@ class SegmentInclination(Term):
 
     def labels(self, n):
         return [f"{a}-{b}" for a, b in self.segments][:n]
-
-
-GAIT_TERMS = (FreeMoment, PointDistance, JointMoments, SegmentInclination)

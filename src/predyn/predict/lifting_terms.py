@@ -1,5 +1,5 @@
-"""Terms of the box-lifting task (book 8.5.3, FORMULATION sec. 10), in the catalogue of
-predyn.predict.terms: static start and end, hands on the handles with the hand axes along
+"""Terms of the box-lifting task (book 8.5.3, FORMULATION sec. 10), in the catalogue
+(predyn.predict.catalogue): static start and end, hands on the handles with the hand axes along
 the box, constant hand distance, the vision cone and box-body collision avoidance. The
 carried box (predyn.predict.carried.CarriedBox) and its start and end placements come from
 the task (TermContext.task: 'box', 'box_positions')."""
@@ -11,9 +11,10 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from predyn.predict.terms import Term, _common
+from predyn.predict.term_base import Term, _common, register
 
 
+@register
 @dataclass
 class Rest(Term):
     """The body at rest (book eq. 8.24): joint velocities (rad/s, m/s) of every active
@@ -37,6 +38,7 @@ class Rest(Term):
         return 0.0, 0.0, 1.0
 
 
+@register
 @dataclass
 class HandGrip(Term):
     """Both hands on the handles of the box at one of its placements (book eq. 8.21,
@@ -76,6 +78,7 @@ class HandGrip(Term):
         return -tol, tol, 1.0
 
 
+@register
 @dataclass
 class HandDistance(Term):
     """The grip while carrying: the distance between the hand points (m) equal to the
@@ -106,6 +109,7 @@ class HandDistance(Term):
         return np.array([w - self.tolerance, c, c]), np.array([w + self.tolerance, 1.0, 1.0]), 1.0
 
 
+@register
 @dataclass
 class Vision(Term):
     """The box's centre inside the vision cone (book eq. 8.20): the angle between the
@@ -148,6 +152,7 @@ class Vision(Term):
 FACES = {"front": (0, 1.0), "rear": (0, -1.0), "top": (1, 1.0), "bottom": (1, -1.0), "right": (2, 1.0), "left": (2, -1.0)}
 
 
+@register
 @dataclass
 class BoxClearance(Term):
     """Collision avoidance of the box with spheres on the body (book eq. 8.22): each
@@ -204,6 +209,3 @@ class BoxClearance(Term):
 
     def bounds(self, nodes):
         return self.min_clearance, np.inf, 1.0
-
-
-LIFTING_TERMS = (Rest, HandGrip, HandDistance, Vision, BoxClearance)

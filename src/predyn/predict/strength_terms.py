@@ -89,7 +89,7 @@ import numpy as np
 import pandas as pd
 
 from predyn.errors import InputError
-from predyn.predict.terms import Term, _common
+from predyn.predict.term_base import Term, _common, register
 from predyn.strength.logistic import PARAMETER_NAMES, LogisticSurface, _is_symbolic
 from predyn.strength.percentiles import percentile_surface
 
@@ -162,6 +162,7 @@ class DofStrength:
         return sf * capacity - t, t + se * capacity
 
 
+@register
 @dataclass
 class StrengthLimits(Term):
     """Joint torques within the strength surfaces times the region's capacity (see the

@@ -1,18 +1,9 @@
-"""One catalogue of task terms for whole-body problems (FORMULATION sec. 6, 9).
-
-A term computes a vector `value(nodes)` from evaluation data (predyn.predict.evaluation
-.NodeData; a list of one node, or of two for conditions between two times) in SI units;
-its *mode*, chosen in the task file, decides what the problem does with it (as OpenSim
-Moco's goals):
-
-- `cost`: weight * integral over T of sum((value - target) / normaliser)^2 dt on the
-  quadrature grid (or the plain sum at its times when it has `at`);
-- `path`: lower <= value <= upper at every constraint point of its phases;
-- `endpoint`: lower <= value <= upper at its times (`at`: start, end, mid_swing, a
-  number in [0, 1] of T, or a pair for conditions between two times).
-
-Adding a term = one class with its `kind`, its `schema` (JSON-schema properties of its own
-fields) and `from_spec`; `TERMS` is the registry the task schema and the builder read.
+"""The core terms of the whole-body catalogue (FORMULATION sec. 6, 9): joint torques,
+contact, foot clearance, ZMP in the support polygon, friction, arm-leg coupling,
+self-avoidance, symmetry, DOF values and point positions. What a term is and how it is
+registered: predyn.predict.term_base; the lookup the builders use:
+predyn.predict.catalogue. Task-specific terms live in lifting_terms, strength_terms and
+gait_terms.
 """
 
 from __future__ import annotations
@@ -24,95 +15,10 @@ import casadi as ca
 import numpy as np
 
 from predyn.dynamics import ground
-
-COMMON_SCHEMA = {
-    "type": {"type": "string"},
-    "mode": {"enum": ["cost", "path", "endpoint"]},
-    "weight": {"type": "number", "minimum": 0},
-    "grid": {"enum": ["all", "knots", "interior_knots", "between_knots"],
-             "description": "path terms: every constraint point (default), only the spline's knots, only those inside (0, 1), or only the points between them"},
-    "name": {"type": "string", "description": "a cost term's name (its NLP parameters cost_weight:<name>, cost_scale:<name>)"},
-    "phases": {"type": "array", "items": {"type": "string"}, "minItems": 1},
-    "at": {"oneOf": [{"type": ["string", "number"]}, {"type": "array", "items": {"type": ["string", "number"]}, "minItems": 2, "maxItems": 2}]},
-}
+from predyn.predict.term_base import Term, _common, register
 
 
-@dataclass
-class TermContext:
-    """What a term's from_spec may read: the model, the task's numbers and where the
-    file is (for errors)."""
-
-    model: object
-    body: object
-    params: object
-    task: dict
-    path: str
-    actuated_names: list
-    torque_limits: np.ndarray | None = None  # (n_actuated,) N m
-
-
-@dataclass
-class Term:
-    kind = "term"
-    modes = ("cost", "path", "endpoint")
-    # a term that reads the dynamics is evaluated (in path mode) at the quadrature points,
-    # where the cost already computes them; kinematic ones on the denser constraint grid
-    needs_dynamics = False
-    # a path term that also holds at its phase's end: at a contact switch the rows of
-    # both phases (`at_switch`)
-    closed_phase = False
-    schema: dict = field(default_factory=dict, init=False, repr=False)
-    mode: str = "path"
-    weight: float = 1.0
-    phases: tuple | None = None
-    at: tuple | None = None
-    name: str | None = None
-    grid: str = "all"
-
-    # -- per term ---------------------------------------------------------------------
-    def value(self, nodes):  # pragma: no cover - interface
-        raise NotImplementedError
-
-    def bounds(self, nodes):
-        """(lower, upper, scale) in the value's units, each broadcastable to the value."""
-        return -np.inf, np.inf, 1.0
-
-    def rows(self, nodes):
-        """Constraint rows: (value / scale, lower / scale, upper / scale, scale) with the
-        last three (n,) numpy arrays (scale: the value's units per scaled unit)."""
-        v = self.value(nodes)
-        n = v.numel()
-        lo, hi, sc = self.bounds(nodes)
-        full = lambda a: np.broadcast_to(np.asarray(a, float), (n,))  # noqa: E731
-        return v / sc, full(lo) / sc, full(hi) / sc, full(sc)
-
-    def normaliser(self):
-        return 1.0
-
-    def target(self):
-        return 0.0
-
-    def labels(self, n):
-        """Names of the n rows appended to their constraint labels ('' for none)."""
-        return [""] * n
-
-    @property
-    def n_times(self):
-        return 2 if self.at is not None and len(self.at) == 2 else 1
-
-    def applies_to(self, phase):
-        return self.phases is None or (phase is not None and phase.name in self.phases)
-
-
-def _common(spec):
-    at = spec.get("at")
-    if at is not None and not isinstance(at, list):
-        at = [at]
-    return {"mode": spec.get("mode", "path"), "weight": float(spec.get("weight", 1.0)),
-            "phases": tuple(spec["phases"]) if "phases" in spec else None, "at": tuple(at) if at is not None else None,
-            "name": spec.get("name"), "grid": spec.get("grid", "all")}
-
-
+@register
 @dataclass
 class JointTorques(Term):
     """Active joint torques of the actuated DOFs (N m; the virtual DOFs carry none): the
@@ -189,6 +95,7 @@ class JointTorques(Term):
         return v / nodes[0].param("torque_limit"), -np.ones(n), np.ones(n), np.asarray(self.limits, float)
 
 
+@register
 @dataclass
 class Contact(Term):
     """Contact points of the node's phase on the ground, as the phase's non-redundant rows
@@ -229,6 +136,7 @@ class Contact(Term):
         return -tol, tol, 1.0
 
 
+@register
 @dataclass
 class FootClearance(Term):
     """Foot points not in contact in the node's phase: height >= min_height_m (m)."""
@@ -274,6 +182,7 @@ class FootClearance(Term):
         return self.min_height, np.inf, 1.0
 
 
+@register
 @dataclass
 class ZmpSupport(Term):
     """Signed distances (m) of the ZMP inside each edge of the phase's support polygon
@@ -335,6 +244,7 @@ class ZmpSupport(Term):
         return [f"switch {self.switch[0]}/{self.switch[1]} {p}-{q}" + (" on" if eq else "") for (p, q), eq in self.switch_rows()]
 
 
+@register
 @dataclass
 class Friction(Term):
     """Ground reaction of each supporting foot inside the friction pyramid and pushing:
@@ -363,6 +273,7 @@ class Friction(Term):
         return 0.0, np.inf, nodes[0].body.mass * nodes[0].body.gravity
 
 
+@register
 @dataclass
 class ArmLegCoupling(Term):
     """(eta_arm . n_fwd)(eta_leg . n_fwd) >= 0 for each arm and the contralateral leg
@@ -390,6 +301,7 @@ class ArmLegCoupling(Term):
         return 0.0, np.inf, 1.0
 
 
+@register
 @dataclass
 class SelfAvoidance(Term):
     """Distance between two points minus their spheres' radii >= 0 (m) (book eq. 7.32)."""
@@ -410,6 +322,7 @@ class SelfAvoidance(Term):
         return 0.0, np.inf, 1.0
 
 
+@register
 @dataclass
 class Symmetry(Term):
     """q and qd at the second time equal the mirrored values at the first (book eq. 7.33):
@@ -449,6 +362,7 @@ class Symmetry(Term):
         return 0.0, 0.0, 1.0
 
 
+@register
 @dataclass
 class DofValue(Term):
     """One DOF's value (rad or m) within target +- tolerance (e.g. knee flexion 60 +- 5 deg
@@ -479,6 +393,7 @@ class DofValue(Term):
         return self.centre - self.tolerance, self.centre + self.tolerance, 1.0
 
 
+@register
 @dataclass
 class PointPosition(Term):
     """Global positions (m) of named points on chosen axes equal targets (within
@@ -519,43 +434,6 @@ def _in_affine_hull(point, points, tol=1e-6):
     return bool(np.linalg.norm(span.T @ coef - (point - base)) < tol)
 
 
-TERMS = {cls.kind: cls for cls in (JointTorques, Contact, FootClearance, ZmpSupport, Friction, ArmLegCoupling, SelfAvoidance, Symmetry,
-                                   DofValue, PointPosition)}
-
-
-def term_from_spec(spec, ctx):
-    kind = spec.get("type")
-    if kind not in TERMS:
-        raise ValueError(f"unknown term type {kind!r}; known: {sorted(TERMS)}")
-    cls = TERMS[kind]
-    mode = spec.get("mode", "path")
-    if mode not in cls.modes:
-        raise ValueError(f"term {kind!r} cannot be used in mode {mode!r} (allowed: {list(cls.modes)})")
-    return cls.from_spec(spec, ctx)
-
-
-def term_schema():
-    """JSON schema of one term entry: the common fields and, per type, its own."""
-    variants = []
-    for kind, cls in TERMS.items():
-        props = dict(COMMON_SCHEMA)
-        props.update(getattr(cls, "schema_props", {}))
-        props["type"] = {"const": kind}
-        props["mode"] = {"enum": list(cls.modes)}
-        variants.append({"if": {"properties": {"type": {"const": kind}}}, "then": {"properties": props, "additionalProperties": False}})
-    return {"type": "object", "required": ["type"], "properties": {"type": {"enum": sorted(TERMS)}}, "allOf": variants}
-
-
 def glob_match(names, patterns):
     """Names matching any of the shell-style patterns."""
     return [n for n in names if any(fnmatch.fnmatch(n, p) for p in patterns)]
-
-
-# the task-specific terms live in their own modules and register here
-from predyn.predict.lifting_terms import LIFTING_TERMS  # noqa: E402
-from predyn.predict.strength_terms import StrengthLimits  # noqa: E402
-from predyn.predict.gait_terms import GAIT_TERMS  # noqa: E402
-
-TERMS.update({cls.kind: cls for cls in LIFTING_TERMS})
-TERMS[StrengthLimits.kind] = StrengthLimits
-TERMS.update({cls.kind: cls for cls in GAIT_TERMS})

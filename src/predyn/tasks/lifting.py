@@ -24,7 +24,9 @@ from predyn.errors import InputError
 from predyn.predict.assembled import AssembledNLP, Layout
 from predyn.predict.carried import CarriedBox
 from predyn.predict.evaluation import Body, Parameters, independent_rows, point_jacobians
-from predyn.predict.terms import TermContext, glob_match, term_from_spec
+from predyn.predict.catalogue import term_from_spec
+from predyn.predict.term_base import TermContext
+from predyn.predict.terms import glob_match
 from predyn.schemas import read_yaml, validate
 from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, _merge, case_model, case_passive, load_task_cases, ramped_guess, _neutral_points, _per_dof, _phase, _support,
                                     assemble_groups, control_point_bounds)

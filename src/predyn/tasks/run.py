@@ -9,7 +9,6 @@ recorded), not an exception.
 from __future__ import annotations
 
 import time
-from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -140,56 +139,3 @@ def truth_table(truth, dof_names, times):
     frames = [pd.DataFrame({"time": times, "dof": n, "q": q[i], "qd": qd[i], "qdd": qdd[i], "tau": tau[i]}) for i, n in enumerate(dof_names)]
     return pd.concat(frames, ignore_index=True)
 
-
-def run_case(task_file, case_name, stages, outputs, *, inputs=None, overrides=None, values=None, options=None,
-             nlp_params=None, cache=None, meta_extra=None, progress=None, root="."):
-    """One predicted case, as the prediction rules (workflow/scripts/predict.py: one stage
-    per job) and the study rules (workflow/scripts/study_case.py: both stages in one job)
-    run it: load the task, build the case (through the compiled-NLP cache `cache`, a
-    mapping {dir, compiler}), run the stages and write their files (predyn.tasks.outputs).
-
-    stages: ("feasible",) writes outputs["x"] and outputs["summary"] (the stage-1 row);
-    ("optimal",) reads inputs["x"], inputs["summary"] (written by the feasible job) and
-    writes outputs["summary"] (both rows), "profiles", "recording" and "figure" (if given);
-    ("feasible", "optimal") does both in one process, writing outputs["x"] and the optimal
-    stage's files. NLP parameters: `nlp_params`, plus those of study parameter `values`
-    (predyn.studies.nlp_parameters with the study's `options`); overrides: merged over the
-    case by build_case; meta_extra: more schema metadata. Returns the last stage's row."""
-    from predyn.predict.cache import nlp_cache
-    from predyn.tasks.build import build_case
-    from predyn.tasks.outputs import case_metadata, read_feasible, write_feasible, write_optimal
-    from predyn.tasks.spec import load_task
-
-    stages = tuple(stages)
-    if stages not in (("feasible",), ("optimal",), ("feasible", "optimal")):
-        raise ValueError(f"stages: ('feasible',), ('optimal',) or ('feasible', 'optimal'), got {stages!r}")
-    outputs, inputs, cache = dict(outputs), dict(inputs or {}), dict(cache or {})
-    spec = load_task(task_file, root=root)
-    with nlp_cache(cache.get("dir"), cache.get("compiler", "auto")):
-        setup = build_case(spec, case_name, root=root, progress=progress, overrides=overrides)
-    params = dict(nlp_params or {})
-    if values:
-        from predyn.studies import nlp_parameters
-
-        params.update(nlp_parameters(values, setup, options))
-    meta = case_metadata(spec, setup, params, task_file, **(meta_extra or {}))
-    hit = (setup.problem.cache_info or {}).get("cache", "off")
-
-    if stages[0] == "feasible":
-        sol1, row1 = run_feasible(setup, params)
-        row1["nlp_cache"] = hit
-        write_feasible(setup, sol1, row1, meta, outputs["x"], outputs["summary"] if stages == ("feasible",) else None)
-        if stages == ("feasible",):
-            return row1
-        x, first = sol1.x_flat, row1
-    else:
-        x, first = read_feasible(inputs["x"], inputs["summary"])
-    sol2, row2 = run_optimal(setup, x, bool(first["success"]), first["status"], params)
-    row2["nlp_cache"] = hit
-    write_optimal(setup, first, sol2, row2, meta, outputs["summary"], outputs["profiles"], outputs["recording"],
-                  outputs.get("figure"))
-    if progress is not None:
-        t = "solve " + (f"{first['solve_s']:.3f} + " if stages[0] == "feasible" else "") + f"{row2['solve_s']:.3f} s"
-        progress(f"{row2['status']}: T = {row2['T']:.4f} s, build {row2['build_s']:.3f} s (NLP cache {hit}), {t}; "
-                 f"wrote {Path(outputs['summary']).parent}")
-    return row2

@@ -23,7 +23,9 @@ from predyn.predict.assembled import AssembledNLP, Layout, NodeGroup
 from predyn.predict.dynamics_split import closed_form_available, inner_jacobian
 from predyn.predict.evaluation import (Body, NodeData, Parameters, Phase, Support, independent_rows, point_jacobians,
                                       rigid_contact_rows)
-from predyn.predict.terms import TermContext, glob_match, term_from_spec, term_schema
+from predyn.predict.catalogue import term_from_spec, term_schema
+from predyn.predict.term_base import TermContext
+from predyn.predict.terms import glob_match
 from predyn.schemas import read_yaml, validate
 
 G = 9.8062

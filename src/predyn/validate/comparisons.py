@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from predyn.errors import InputError
+from predyn.mocap.trials import trial_inputs
 from predyn.validate.determinants import DETERMINANT_UNITS, q_matrix
 
 __all__ = [
@@ -25,12 +26,6 @@ __all__ = [
     "synthetic_recovery",
     "RECOVERY_GROUP",
 ]
-
-
-def trial_inputs(spec, data_dir, project_dir="."):
-    from predyn.mocap.workflow import trial_inputs as _ti
-
-    return _ti(spec, data_dir, project_dir)
 
 
 def comparisons(validate_cfg):
