@@ -104,7 +104,8 @@ def test_no_import_cycle():
 def test_known_exceptions_are_still_needed():
     """An exception whose arrow is gone must leave KNOWN (so none hides a new circle)."""
     graph = import_graph()
-    assert [(a, b) for a, b in KNOWN if b not in graph.get(a, ())] == []
+    gone = [(a, b) for a, b in KNOWN if b not in graph.get(a, ())]
+    assert gone == [], f"these arrows are gone: remove them from KNOWN in {Path(__file__).name}: {gone}"
 
 
 def test_detects_a_cycle(tmp_path):
