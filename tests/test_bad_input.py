@@ -100,30 +100,51 @@ def test_term_phase_that_does_not_exist(tmp_path):
     assert "a phase of the task (double_support, rear_foot, fore_foot)" in msg and "'double_suport'" in msg
 
 
+def _phase_entry(data, name):
+    k = next(i for i, ph in enumerate(data["gait"]["phases"]) if ph["name"] == name)
+    return k, data["gait"]["phases"][k]
+
+
 def test_contact_group_without_side_suffix(tmp_path):
     data = _task(WALKING)
     data["contact_groups"]["toe"] = data["contact_groups"].pop("toe_r")
-    ds = data["gait"]["contacts"]["double_support"]
+    k, ph = _phase_entry(data, "double_support")
+    ds = ph["contacts"]
     ds[ds.index("toe_r")] = "toe"
     err, msg = _walking_error(tmp_path, data)
-    assert err.field == f"gait.contacts.double_support.{ds.index('toe')}"
+    assert err.field == f"gait.phases.{k}.contacts.{ds.index('toe')}"
     assert "ending in _l or _r" in msg and "'toe'" in msg
 
 
 def test_contact_group_not_defined(tmp_path):
     data = _task(WALKING)
-    data["gait"]["contacts"]["rear_foot"] = ["heal_l", "ball_l"]
+    k, ph = _phase_entry(data, "rear_foot")
+    ph["contacts"] = ["heal_l", "ball_l"]
     err, msg = _walking_error(tmp_path, data)
-    assert err.field == "gait.contacts.rear_foot.0"
+    assert err.field == f"gait.phases.{k}.contacts.0"
     assert "a contact group of contact_groups" in msg and "'heal_l'" in msg
 
 
-def test_empty_contact_list(tmp_path):
+def test_first_phase_without_contact(tmp_path):
     data = _task(WALKING)
-    data["gait"]["contacts"]["fore_foot"] = []
+    data["gait"]["phases"][0]["contacts"] = []
     err, msg = _walking_error(tmp_path, data)
-    assert err.field == "gait.contacts.fore_foot"
-    assert "at least one contact group" in msg
+    assert err.field == "gait.phases.0.contacts"
+    assert "the first phase in contact" in msg
+
+
+def test_phase_durations_that_do_not_sum_to_one(tmp_path):
+    data = _task(WALKING)
+    data["gait"]["phases"][1]["duration"] = 0.5
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == "gait.phases" and "sum to 1" in msg and "1.1" in msg
+
+
+def test_phase_name_used_twice(tmp_path):
+    data = _task(WALKING)
+    data["gait"]["phases"][2]["name"] = data["gait"]["phases"][1]["name"]
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == "gait.phases.2.name" and "not used by an earlier phase" in msg
 
 
 def test_contact_point_not_on_the_model(tmp_path):

@@ -10,12 +10,7 @@ from pathlib import Path
 SRC = Path(__file__).resolve().parents[1] / "src"
 
 # arrows left out of the check until the work that removes them lands
-KNOWN = {
-    # issue 18: wholebody <-> wholebody_run, pending
-    ("predyn.tasks.wholebody_run", "predyn.tasks.wholebody"),
-    # issue 18: wholebody <-> wholebody_run, pending (walking_figures reads wholebody's _mirror_name)
-    ("predyn.tasks.walking_figures", "predyn.tasks.wholebody"),
-}
+KNOWN = set()  # arrows of a cycle accepted for now (none)
 
 
 def module_files(src=SRC):

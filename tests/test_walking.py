@@ -7,7 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from predyn.tasks.wholebody import build_wholebody_case, load_wholebody_task, map_named, named_trajectory
+from predyn.tasks.named import map_named, named_trajectory
+from predyn.tasks.wholebody import build_wholebody_case, load_wholebody_task
 from predyn.tasks.wholebody_run import evaluate_grid, grf_table, mirror_full, solve_stages, summary_rows, zmp_table
 
 from conftest import REPO
@@ -113,7 +114,7 @@ def test_zmp_inside_support_polygon_at_the_constraint_points(step):
 
 def test_zmp_inside_support_polygon_on_the_profile_grid(step):
     """The issue's check on the written table: the ZMP inside its phase's polygon at every
-    point of the 101-point grid, the contact switches (u = alpha, the heel-off) among them."""
+    point of the 101-point grid, the contact switches (the end of double support, the heel-off) among them."""
     setup, st, ev = step
     z = zmp_table(ev)
     assert z["inside"].all(), z[~z["inside"]].to_string()
@@ -125,10 +126,9 @@ def test_zmp_inside_support_polygon_on_the_profile_grid(step):
 def test_knee_at_mid_swing_and_symmetry(step):
     setup, st, ev = step
     m = setup.model
-    alpha = setup.gait["alpha"]
     lay = setup.layout
     x = st["optimal"]["x"]
-    u = (alpha + 1) / 2
+    u = (setup.phases[0].end + 1) / 2  # the right foot swings from the end of double support
     y = lay.node_matrix([u]) @ x
     knee = y[list(lay.dof_names).index("knee_flexion_r")]
     assert 55.0 - 1e-6 <= np.rad2deg(knee) <= 65.0 + 1e-6

@@ -8,7 +8,7 @@ import pytest
 
 from predyn.errors import InputError
 from predyn.predict.assembled import Layout
-from predyn.tasks.wholebody import map_named
+from predyn.tasks.named import map_named
 from predyn.tasks.wholebody_run import read_named, write_named
 from predyn.tasks.wholebody_study import previous_point, start_input, study_points
 

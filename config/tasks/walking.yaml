@@ -28,20 +28,19 @@ symmetry:
 gait:
   speed_m_s: 1.2
   step_length_m: 0.6
-  # Ayyappa (1997) gait phases: stance 60 % of the cycle with two 10 % double supports,
-  # so double support is 20 % of a step (alpha = 0.2) and mid-stance (10-30 % of the
-  # cycle) is half of single support (beta = 0.5).
-  alpha: 0.2
-  beta: 0.5
+  # the phases of the step (u = 0: left heel strike; u = 1: right heel strike, the mirror
+  # of u = 0), durations as fractions of the step. Ayyappa (1997) gait phases: stance 60 %
+  # of the cycle with two 10 % double supports, so double support is 20 % of a step and
+  # mid-stance (10-30 % of the cycle) is half of single support (0.4 + 0.4).
   source: "Ayyappa E. (1997) Normal human locomotion, part 1: basic concepts and terminology. J Prosthet Orthot 9(1):10-17"
-  contacts:  # book Table 7.2
-    # departure from Table 7.2 (trailing foot on its toe only): the trailing ball stays
-    # down until toe-off, as the fore-foot phase left it. With the toe alone the ZMP,
-    # continuous across heel strike, would have to sit exactly on the toe point there
-    # (the only point the fore-foot and double-support polygons share)
-    double_support: [heel_l, ball_r, toe_r]
-    rear_foot: [heel_l, ball_l]
-    fore_foot: [ball_l, toe_l]
+  # contacts per phase: book Table 7.2. Departure from it (trailing foot on its toe only):
+  # the trailing ball stays down until toe-off, as the fore-foot phase left it. With the
+  # toe alone the ZMP, continuous across heel strike, would have to sit exactly on the toe
+  # point there (the only point the fore-foot and double-support polygons share)
+  phases:
+    - {name: double_support, duration: 0.2, contacts: [heel_l, ball_r, toe_r]}
+    - {name: rear_foot, duration: 0.4, contacts: [heel_l, ball_l]}
+    - {name: fore_foot, duration: 0.4, contacts: [ball_l, toe_l]}
 # the body the limits below are for (the model file's); a case with another `body` scales
 # them by mass x stature, the c1 m g h form of Anderson et al. (2007)
 torque_limits_body: {stature_m: 1.75, mass_kg: 78.0}

@@ -84,7 +84,7 @@ class WholeBodyPredictor:
 
     def _normalisation(self, params):
         """cost_scale:<name> of every cost term at the feasible solution (once)."""
-        from predyn.tasks.wholebody import map_named, named_trajectory
+        from predyn.tasks.named import map_named, named_trajectory
         from predyn.tasks.wholebody_run import cost_scales, stage_options
 
         if self._scales is None:
@@ -101,7 +101,7 @@ class WholeBodyPredictor:
         return self._scales
 
     def predict(self, weights, params=None):
-        from predyn.tasks.wholebody import named_trajectory
+        from predyn.tasks.named import named_trajectory
         from predyn.tasks.wholebody_run import evaluate_grid, solve_stages
 
         params = dict(params or {})

@@ -109,13 +109,16 @@ def rigid_contact_rows(jacobians, points):
 
 @dataclass(frozen=True)
 class Phase:
-    """A time interval [start, end] (normalised) with its supports (one or two feet)."""
+    """A time interval [start, end] (normalised) with its supports (none, one or two
+    feet) and its balance condition: "zmp" (the ZMP in the support polygon, where a task
+    has that term) or "flight" (no contact: no ground reaction)."""
 
     name: str
     start: float
     end: float
     supports: tuple
     contact_rows: tuple = ()  # ((point, height?, velocity components), ...) from rigid_contact_rows
+    balance: str = "zmp"
 
     @property
     def contact_points(self):
@@ -254,9 +257,11 @@ class NodeData:
     def grf(self):
         """Per side 'r'/'l': (force (3,), cop (x, z), free moment m_y) of the node's
         phase; a side off the ground is absent."""
+        sup = self.phase.supports
+        if not sup:  # a flight: no ground reaction
+            return {}
         F, _ = self.wrench
         zx, zz, my = self.zmp
-        sup = self.phase.supports
         if len(sup) == 1:
             return {sup[0].side: (F, (zx, zz), my)}
         a, b = self.support_xz(sup[0]), self.support_xz(sup[1])

@@ -14,7 +14,7 @@ from predyn.errors import InputError
 from predyn.predict.term_base import Term, _common, register
 from predyn.predict.terms import JointTorques
 
-__all__ = ["FreeMoment", "PointDistance", "JointMoments", "SegmentInclination", "ball_joint_groups"]
+__all__ = ["FreeMoment", "PointDistance", "JointMoments", "SegmentInclination", "ball_joint_groups", "Flight"]
 
 
 def _check_points(ctx, points, kind):
@@ -36,6 +36,7 @@ class FreeMoment(Term):
     2009, Proc R Soc B 276:3679)."""
 
     needs_dynamics = True
+    needs_support = True
     kind = "free_moment"
     schema_props = {"max_ratio_m": {"type": "number", "exclusiveMinimum": 0,
                                     "description": "c: |free moment| <= c x vertical force (m)"}}
@@ -199,3 +200,34 @@ class SegmentInclination(Term):
 
     def labels(self, n):
         return [f"{a}-{b}" for a, b in self.segments][:n]
+
+
+@register
+@dataclass
+class Flight(Term):
+    """A phase without contact (running's flight): no ground reaction, so the six virtual
+    generalized forces of the inverse dynamics are zero (N for the three translations,
+    N m for the three rotations; scaled by body weight and body weight x 1 m): the body's
+    linear momentum changes by gravity alone and its angular momentum about the centre of
+    mass is conserved. The builder adds it to every phase whose contact list is empty."""
+
+    needs_dynamics = True
+    kind = "flight"
+    modes = ("path",)
+
+    @classmethod
+    def from_spec(cls, spec, ctx):
+        return cls(**_common(spec))
+
+    def applies_to(self, phase):
+        return phase is not None and not phase.supports and super().applies_to(phase)
+
+    def value(self, nodes):
+        d = nodes[0]
+        return d.tau_raw[d.body.virtual]
+
+    def bounds(self, nodes):
+        return 0.0, 0.0, nodes[0].body.mass * nodes[0].body.gravity
+
+    def labels(self, n):
+        return ["F_x", "F_y", "F_z", "M_1", "M_2", "M_3"][:n]

@@ -77,6 +77,8 @@ class Term:
     # a path term that also holds at its phase's end: at a contact switch the rows of
     # both phases (`at_switch`)
     closed_phase = False
+    # a term on the ground reaction: not in a phase without contact (a flight phase)
+    needs_support = False
     schema: dict = field(default_factory=dict, init=False, repr=False)
     mode: str = "path"
     weight: float = 1.0
@@ -117,6 +119,8 @@ class Term:
         return 2 if self.at is not None and len(self.at) == 2 else 1
 
     def applies_to(self, phase):
+        if self.needs_support and phase is not None and not phase.supports:
+            return False
         return self.phases is None or (phase is not None and phase.name in self.phases)
 
 

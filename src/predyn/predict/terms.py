@@ -195,6 +195,7 @@ class ZmpSupport(Term):
     smaller polygon's edges where one's contacts include the other's (heel strike)."""
 
     needs_dynamics = True
+    needs_support = True
     closed_phase = True  # path mode: also at each phase's end (assemble_groups)
     kind = "zmp_support"
     schema_props = {"min_margin_m": {"type": "number"}}
@@ -251,6 +252,7 @@ class Friction(Term):
     mu F_y -+ F_x >= 0, mu F_y -+ F_z >= 0, F_y >= min_vertical (N, scaled by body weight)."""
 
     needs_dynamics = True
+    needs_support = True
     kind = "friction"
     schema_props = {"mu": {"type": "number", "exclusiveMinimum": 0}, "min_vertical_bw": {"type": "number"}}
     mu: float = 0.5

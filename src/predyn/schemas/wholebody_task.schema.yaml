@@ -27,13 +27,20 @@ $defs:
       speed_m_s: {type: number, exclusiveMinimum: 0}
       step_length_m: {type: number, exclusiveMinimum: 0}
       steps: {enum: [1, 2], description: "1: a symmetric step (mirror symmetry); 2: a stride (cyclic, no mirror symmetry)"}
-      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "double-support share of the step"}
-      beta: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "rear-foot share of single support"}
       source: {type: string}
-      contacts:
-        type: object
-        required: [double_support, rear_foot, fore_foot]
-        additionalProperties: {type: array, items: {type: string}}
+      phases:
+        type: array
+        minItems: 1
+        description: "the step's phases in order from u = 0 (predyn.tasks.phases): durations (fractions of the step) sum to 1"
+        items:
+          type: object
+          required: [name, duration]
+          additionalProperties: false
+          properties:
+            name: {type: string}
+            duration: {type: number, exclusiveMinimum: 0, maximum: 1, description: "fraction of the step"}
+            contacts: {type: array, items: {type: string}, description: "contact groups on the ground; empty: a flight"}
+            balance: {enum: [zmp, flight], description: "zmp (default with contacts): the ZMP terms hold; flight (no contacts): no ground reaction"}
   transcription:
     type: object
     additionalProperties: false

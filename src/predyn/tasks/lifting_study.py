@@ -142,7 +142,7 @@ def pareto_front(task, case="box_9kg", w1_values=DEFAULT_W1, root=".", progress=
     metadata dict: the shared normalisation, monotonicity, number of non-dominated
     points, build time).
     """
-    from predyn.tasks.wholebody import named_trajectory
+    from predyn.tasks.named import named_trajectory
 
     say = progress or (lambda m: None)
     build, solve, costs, scales = _solver_defaults(build, solve, costs, scales)
@@ -399,7 +399,7 @@ def mass_strength_study(task, masses, percentiles, case="box_9kg", root=".", sur
     Returns (DataFrame, metadata dict).
     """
     from predyn.tasks.lifting import load_lifting_task
-    from predyn.tasks.wholebody import named_trajectory
+    from predyn.tasks.named import named_trajectory
 
     say = progress or (lambda m: None)
     build, solve, _, scales = _solver_defaults(build, solve, None, scales)
@@ -503,7 +503,7 @@ class LiftPredictor:
     def __call__(self, capacity):
         from predyn.fatigue.repeated import LiftOutcome
         from predyn.predict.strength_terms import capacity_parameter
-        from predyn.tasks.wholebody import named_trajectory
+        from predyn.tasks.named import named_trajectory
 
         setup = self.setup
         params = {capacity_parameter(r): float(np.clip(capacity[r], 0.0, 1.0)) for r in self.regions}

@@ -22,7 +22,7 @@ def stride(setup, ev, key):
     and rotation, lateral/rotational spine and neck DOFs change sign; pelvis_tx of `q`
     advanced by one step length), as `wholebody_run.mirror_full` builds the next step."""
     from predyn.predict.terms import glob_match
-    from predyn.tasks.wholebody import _mirror_name
+    from predyn.tasks.phases import mirror_name as _mirror_name
 
     names = setup.model.dof_names
     T = setup.layout.duration

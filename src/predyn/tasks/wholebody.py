@@ -21,14 +21,13 @@ from predyn.errors import InputError
 from predyn.model import load_model
 from predyn.predict.assembled import AssembledNLP, Layout, NodeGroup
 from predyn.predict.dynamics_split import closed_form_available, inner_jacobian
-from predyn.predict.evaluation import (Body, NodeData, Parameters, Phase, Support, independent_rows, point_jacobians,
-                                      rigid_contact_rows)
+from predyn.predict.evaluation import Body, NodeData, Parameters, independent_rows, point_jacobians
 from predyn.predict.catalogue import term_from_spec, term_schema
 from predyn.predict.term_base import TermContext
 from predyn.predict.terms import glob_match
 from predyn.schemas import read_yaml, validate
+from predyn.tasks.phases import build_phases, end_instant, mirror_name, phase_names, phase_table, swing_start
 
-G = 9.8062
 LB_TO_KG = 0.45359237
 
 
@@ -125,7 +124,6 @@ def _check_terms(terms, path, where):
 
 
 # -- names checked at parse time: a name or pattern that matches nothing is an error ----
-PHASES = ("double_support", "rear_foot", "fore_foot")  # walking's step (book Table 7.2)
 NAMED_TIMES = {"wholebody": ("start", "end", "mid_swing"), "lifting": ("start", "end")}
 
 
@@ -235,19 +233,8 @@ def check_task_names(task):
                 raise InputError(path, f"{where('feet')}.points.{j}", "a contact point of one foot (name ending in _l or _r)", p)
         if kind == "wholebody":
             gait = case["gait"]
-            steps = int(gait.get("steps", 1))
-            phases = list(PHASES) + ([f"{n}_2" for n in PHASES] if steps == 2 else [])
-            for ph, lst in gait["contacts"].items():
-                field = f"{where('gait')}.contacts.{ph}"
-                if ph not in PHASES:
-                    raise InputError(path, f"{where('gait')}.contacts", f"contacts of the phases {', '.join(PHASES)}{_close(ph, PHASES)}", ph)
-                if not lst:
-                    raise InputError(path, field, "at least one contact group (a phase has a foot on the ground)", lst)
-                for j, g in enumerate(lst):
-                    if g not in groups:
-                        raise InputError(path, f"{field}.{j}", f"a contact group of contact_groups ({', '.join(groups)})", g)
-                    if not g.endswith(("_l", "_r")):
-                        raise InputError(path, f"{field}.{j}", "a contact group of one foot (name ending in _l or _r)", g)
+            phase_table(gait, groups, path, where("gait"))
+            phases = phase_names(gait)
         else:
             phases = ["stance"]
         named = NAMED_TIMES.get(kind, ("start", "end"))
@@ -299,14 +286,6 @@ def is_wholebody_task(path):
 
 
 # -- building ---------------------------------------------------------------------------
-def _mirror_name(name):
-    if name.endswith("_r"):
-        return name[:-2] + "_l"
-    if name.endswith("_l"):
-        return name[:-2] + "_r"
-    return name
-
-
 def _per_dof(spec, names, default, what, path):
     """Per-DOF values from a mapping of shell patterns (first match wins) or a scalar."""
     if isinstance(spec, (int, float)):
@@ -389,68 +368,6 @@ class WholeBodySetup:
         walking_figures(self, ev, rows, directory)
 
 
-def _support(model, side, points):
-    """One foot's Support: its contact points, loaded on the points' frame nearest the root."""
-    for p in points:
-        model.point(p)  # raises with the known names
-    frames = [model.point(p).frame for p in points]
-    return Support(side, tuple(points), min(frames, key=lambda f: len(_chain(model, f))))
-
-
-def _mirror_support(model, support):
-    return _support(model, "l" if support.side == "r" else "r", [_mirror_name(p) for p in support.points])
-
-
-def _phase(name, u0, u1, supports, jacobians):
-    """A Phase with the non-redundant contact rows of its supports' points."""
-    pts = [p for sp_ in supports for p in sp_.points]
-    rows = rigid_contact_rows(jacobians, pts)
-    return Phase(name, u0, u1, tuple(supports), tuple((p, *rows[p]) for p in pts))
-
-
-def _phases(model, data, gait, path, jacobians):
-    groups = data["contact_groups"]
-    a, b = float(gait["alpha"]), float(gait["beta"])
-    if not (0 < a < 1 and 0 < b < 1):
-        raise InputError(path, "gait", "alpha and beta in (0, 1)", (a, b))
-    mid = round(a + b * (1 - a), 12)  # rounded like the grid, so a node at a switch is found there
-    bounds = {"double_support": (0.0, a), "rear_foot": (a, mid), "fore_foot": (mid, 1.0)}
-    out = []
-    for name, (u0, u1) in bounds.items():
-        contacts = gait["contacts"][name]
-        sups = []
-        for side in ("l", "r"):
-            pts = [p for g in contacts if g.endswith("_" + side) for p in groups[g]]
-            if pts:
-                sups.append(_support(model, side, pts))
-        out.append(_phase(name, u0, u1, sups, jacobians))
-    if int(gait.get("steps", 1)) == 2:
-        # a stride: the step on [0, 1/2], then the same step with the sides swapped
-        first = [dataclasses.replace(ph, start=round(ph.start / 2, 12), end=round(ph.end / 2, 12)) for ph in out]
-        second = [_phase(f"{ph.name}_2", round(0.5 + ph.start / 2, 12), round(0.5 + ph.end / 2, 12),
-                         [_mirror_support(model, sp_) for sp_ in ph.supports], jacobians) for ph in out]
-        out = first + second
-    return out
-
-
-def heel_strike_phase(model, phases, jacobians):
-    """The instant u = 1 (book Table 7.2, last column): the right heel strikes while the
-    left toe is down, the mirror of the start's double support. The NLP has no rows there
-    (the state at T is the mirror of the state at 0); the tables use it at u = 1."""
-    ds = phases[0]
-    if phases[-1].name.endswith("_2"):  # a stride ends as it starts (shifted by two steps)
-        return dataclasses.replace(ds, name="heel_strike", start=1.0, end=1.0)
-    return _phase("heel_strike", 1.0, 1.0, [_mirror_support(model, sp_) for sp_ in ds.supports], jacobians)
-
-
-def _chain(model, frame):
-    out = []
-    while frame >= 0:
-        out.append(frame)
-        frame = model.joints[frame].parent
-    return out
-
-
 def _neutral_points(model, dyn):
     n = model.ndof
     pos = np.asarray(dyn.points(model.neutral, np.zeros(n), np.zeros(n))[0])
@@ -492,7 +409,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
             frame, position = names.index(ld["frame"]), tuple(float(v) for v in ld["position_m"])
         loads.append(ExternalLoad(ld["name"], frame, position))
         load_names.append(ld["name"])
-        force = np.asarray(ld.get("force_N", [0.0, -float(ld.get("mass_lb", 0.0)) * LB_TO_KG * G, 0.0]), float)
+        force = np.asarray(ld.get("force_N", [0.0, -float(ld.get("mass_lb", 0.0)) * LB_TO_KG * model.gravity_magnitude, 0.0]), float)
         params.add(f"load:{ld['name']}", force, "N")
     # the spatial RNEA: same torques as the recursive Lagrangian (tests/test_dynamics_spatial.py),
     # a Hessian of lambda^T tau half the size (benchmarks/bench_dynamics_formulations.py)
@@ -507,7 +424,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     q_generic = model.neutral + 0.05 * np.random.default_rng(0).standard_normal(model.ndof)
     contact_names = [p.name for p in model.points if p.kind == "contact"]
     jacs = point_jacobians(dyn, active, q_generic, contact_names)
-    phases = _phases(model, data, gait, path, jacs)
+    phases = build_phases(model, data["contact_groups"], gait, path, jacs)
     act_names = [names[i] for i in active]
     actuated_names = [names[i] for i in body.actuated]
     tl = _per_dof(data["torque_limits_Nm"], actuated_names, None, "torque_limits_Nm", path) if "torque_limits_Nm" in data else None
@@ -519,7 +436,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     adv = {"pelvis_tx": L}
     mirror = []
     for n in act_names:
-        partner = _mirror_name(n)
+        partner = mirror_name(n)
         if partner not in act_names:
             raise InputError(path, "freeze", f"DOF {n} and its mirror {partner} both active or both frozen")
         sign = -1.0 if glob_match([n], neg) else 1.0
@@ -529,7 +446,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
             mirror.append((act_names.index(partner), sign, adv.get(n, 0.0)))
     groups = data["contact_groups"]
     heel_x = {s: np.mean([npos[p][0] for p in groups[f"heel_{s}"]]) for s in "lr"}
-    start_contacts = gait["contacts"]["double_support"]
+    start_contacts = phase_table(gait, groups, path)[0]["contacts"]
     targets = {}
     for g in start_contacts:
         side = g[-1]
@@ -538,8 +455,10 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
             targets[p] = npos[p] + np.array([shift, 0.0, 0.0])
     polygon_order = {}
     for ph in phases:
+        if not ph.supports:
+            continue
         if ph.name.endswith("_2"):
-            polygon_order[ph.name] = [_mirror_name(p) for p in reversed(polygon_order[ph.name[:-2]])]
+            polygon_order[ph.name] = [mirror_name(p) for p in reversed(polygon_order[ph.name[:-2]])]
             continue
         pts = list(ph.contact_points)
         xz = []
@@ -553,7 +472,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     # the heel-strike instant mirrors the start (the mirror reverses the orientation); a
     # stride ends as it starts
     first = polygon_order[phases[0].name]
-    polygon_order["heel_strike"] = list(first) if steps == 2 else [_mirror_name(p) for p in reversed(first)]
+    polygon_order["heel_strike"] = list(first) if steps == 2 else [mirror_name(p) for p in reversed(first)]
     ctx_task = {"mirror": mirror, "polygon_order": polygon_order, "targets": targets}
     ctx = TermContext(model, body, params, ctx_task, str(path), actuated_names, tl)
     terms = []
@@ -571,16 +490,20 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
             keep = independent_rows({(p, c): jacs[p][c] for p in targets for c in (0, 2)}, held)
             spec["per_point_axes"] = {p: [c for (q, c) in keep if q == p] for p in targets}
         if spec.get("at") == "mid_swing":
-            spec["at"] = (float(gait["alpha"]) + 1.0) / 2.0 / steps
+            # the swing of the foot that strikes at u = 1 (the right one)
+            spec["at"] = (swing_start(phases[: len(phases) // steps], "r") * steps + 1.0) / 2.0 / steps
             if steps == 2 and spec["type"] == "dof_value":
                 # the second step's swing leg: the other side, half a stride later
-                twin = dict(spec, at=spec["at"] + 0.5, dof=_mirror_name(spec["dof"]))
+                twin = dict(spec, at=spec["at"] + 0.5, dof=mirror_name(spec["dof"]))
                 terms.append(term_from_spec(twin, ctx))
         try:
             terms.append(term_from_spec(spec, ctx))
         except ValueError as err:
             raise InputError(path, f"cases.{case['name']}.terms.{k}", str(err), spec.get("type")) from None
 
+    if any(not ph.supports for ph in phases) and not any(t.kind == "flight" for t in terms):
+        # physics, not a choice: without contact nothing but gravity acts on the body
+        terms.append(term_from_spec({"type": "flight", "mode": "path"}, ctx))
     trc = case["transcription"]
     layout = Layout(tuple(act_names), int(trc["control_points"]), T)
     groups_out = assemble_groups(body, layout, phases, terms, trc, params, closed_end=False, end_phase="heel_strike")
@@ -590,7 +513,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     nlp = AssembledNLP(layout, groups_out, params.size, lbx, ubx, options=opts, progress=progress,
                        compiler=trc.get("compile", "none"), hessian=trc.get("hessian", "split"),
                        id_jacobian=trc.get("id_jacobian", "ad"))
-    setup = WholeBodySetup(task, case, model, body, layout, phases + [heel_strike_phase(model, phases, jacs)], params, nlp, terms, gait,
+    setup = WholeBodySetup(task, case, model, body, layout, phases + [end_instant(model, phases, jacs)], params, nlp, terms, gait,
                            case.get("initial", {}),
                            params.pack(), 0.0, None if data_dir is None else Path(data_dir))
     setup.build_s = time.perf_counter() - t_build
@@ -911,27 +834,3 @@ def _normative_guess(setup, P, spec):
             vals = np.deg2rad(np.interp(pct, rows["pct"].to_numpy(float), rows["mean"].to_numpy(float)))
             P[names.index(dof)] = spline.fit(u, vals[None, :])[0]
     return P
-
-
-def map_named(setup, named):
-    """Flat x of this build from a named trajectory (as stored by a previous stage):
-    {'dof_names', 'n_control', 'P', aux...}; a build that differs is an error naming what."""
-    lay = setup.layout
-    if "dof_names" in named and tuple(named["dof_names"]) != lay.dof_names:
-        a, b = set(named["dof_names"]), set(lay.dof_names)
-        raise ValueError(f"warm start: active DOFs differ (only in the start: {sorted(a - b)}, only in this build: {sorted(b - a)})")
-    P = np.asarray(named["P"], float)
-    if P.shape != (lay.n_active, lay.n_control):
-        raise ValueError(f"warm start: control points {P.shape} but this build has {(lay.n_active, lay.n_control)}")
-    missing = [n for n in lay.aux_names if n not in named]
-    if missing:
-        raise ValueError(f"warm start: auxiliary variables {missing} missing")
-    return lay.pack(named)
-
-
-def named_trajectory(setup, x):
-    out = setup.layout.unpack(x)
-    out["dof_names"] = list(setup.layout.dof_names)
-    out["n_control"] = setup.layout.n_control
-    out["T"] = setup.layout.duration
-    return out

@@ -17,7 +17,8 @@ import pandas as pd
 
 from predyn.dynamics import ground
 from predyn.predict.evaluation import NodeData
-from predyn.tasks.wholebody import G, map_named, named_trajectory
+from predyn.tasks.named import map_named, named_trajectory
+from predyn.tasks.phases import mirror_name
 
 
 def stage_options(setup, stage):
@@ -117,8 +118,8 @@ def _output_function(setup, phase):
     y = ca.SX.sym("y", 3 * na)
     p = ca.SX.sym("p", setup.params.size)
     d = NodeData(body, y, p, phase)
-    F, M0 = d.wrench
-    zx, zz, my = d.zmp
+    # a flight phase has no ZMP (no ground reaction): NaN there
+    zx, zz, my = d.zmp if phase.supports else (ca.SX(np.nan), ca.SX(np.nan), ca.SX(np.nan))
     rows = []
     for side in ("r", "l"):
         if side in d.grf:
@@ -127,7 +128,7 @@ def _output_function(setup, phase):
         else:
             rows += [ca.SX.zeros(3), ca.SX.zeros(2) * np.nan]
     order = next((t.order for t in setup.terms if t.kind == "zmp_support"), None)
-    if order:
+    if order and phase.supports:
         verts = [(d.position(n)[0], d.position(n)[2]) for n in order[phase.name]]
         margin = ca.mmin(ca.vertcat(*ground.support_margins(zx, zz, verts)))
     else:
@@ -188,7 +189,7 @@ def zmp_checks(ev):
 def summary_rows(setup, stages, ev_by_stage):
     """One row per stage (the contract's columns plus body and gait numbers)."""
     rows = []
-    bw = setup.body.mass * G
+    bw = setup.body.mass * setup.body.gravity
     for stage, r in stages:
         ok = bool(r["success"])
         ev = ev_by_stage.get(stage)
@@ -228,11 +229,10 @@ def mirror_full(setup, q, advance=True):
     names = m.dof_names
     neg = setup.task.data.get("symmetry", {}).get("negate", [])
     from predyn.predict.terms import glob_match
-    from predyn.tasks.wholebody import _mirror_name
 
     out = np.empty_like(q)
     for i, n in enumerate(names):
-        k = names.index(_mirror_name(n))
+        k = names.index(mirror_name(n))
         sign = -1.0 if glob_match([n], neg) else 1.0
         out[i] = sign * q[k]
     if advance:
@@ -356,7 +356,6 @@ def write_walking_recording(setup, ev, path, properties):
 
 def _polygons(setup, tl):
     """Per time point of a timeline (_two_steps): the support polygon's vertices (k, 3)."""
-    from predyn.tasks.wholebody import _mirror_name
 
     order = next((t.order for t in setup.terms if t.kind == "zmp_support"), {})
     q = tl["q"]
@@ -366,7 +365,7 @@ def _polygons(setup, tl):
     out = []
     for k, (ph, mirrored) in enumerate(zip(tl["phase"], tl["mirrored"])):
         block = pos[:, k * npts : (k + 1) * npts]
-        verts = [_mirror_name(v) if mirrored else v for v in order.get(ph, [])]
+        verts = [mirror_name(v) if mirrored else v for v in order.get(ph, [])]
         out.append(np.array([block[:, names.index(v)] * np.array([1.0, 0.0, 1.0]) for v in verts]).reshape(-1, 3))
     return out
 

@@ -1,0 +1,153 @@
+"""Phases and contacts as data: a task file's phase table -> the engine's Phase objects.
+
+A whole-body task lists its phases in `gait.phases` (in order, from u = 0 to u = 1 of the
+normalised time of one step):
+
+    phases:
+      - {name: double_support, duration: 0.2, contacts: [heel_l, ball_r, toe_r]}
+      - {name: rear_foot, duration: 0.4, contacts: [heel_l, ball_l]}
+      - {name: fore_foot, duration: 0.4, contacts: [ball_l, toe_l]}
+      # - {name: flight, duration: 0.3, contacts: []}   (running: no contact)
+
+`duration` is a fraction of the step (the fractions sum to 1); `contacts` names contact
+groups (`contact_groups`: model contact points per part of a foot; a group's name ends in
+_l or _r, the side). A phase with contacts keeps its zero-moment point inside the support
+polygon where the task has a `zmp_support` term (`balance: zmp`); a phase without contacts
+is a flight (`balance: flight`: no ground reaction, predyn.predict.gait_terms.Flight).
+
+The step ends (u = 1) at the mirror of its first phase's contact (`end: mirrored`: the
+other foot strikes as the first one did at u = 0), and a stride (`steps: 2`) is the step
+followed by itself with the sides swapped, ending as it started (cyclic).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from predyn.errors import InputError
+from predyn.predict.evaluation import Phase, Support, rigid_contact_rows
+
+__all__ = ["mirror_name", "support", "mirror_support", "make_phase", "phase_table", "build_phases", "end_instant", "swing_start",
+           "phase_names"]
+
+BALANCE = ("zmp", "flight")
+
+
+def mirror_name(name):
+    """The other side's name of a point, DOF or group (suffix _l <-> _r)."""
+    if name.endswith("_l"):
+        return name[:-2] + "_r"
+    if name.endswith("_r"):
+        return name[:-2] + "_l"
+    return name
+
+
+def _chain(model, frame):
+    out = []
+    while frame >= 0:
+        out.append(frame)
+        frame = model.joints[frame].parent
+    return out
+
+
+def support(model, side, points):
+    """One foot's Support: its contact points, loaded on the points' frame nearest the root."""
+    for p in points:
+        model.point(p)  # raises with the known names
+    frames = [model.point(p).frame for p in points]
+    return Support(side, tuple(points), min(frames, key=lambda f: len(_chain(model, f))))
+
+
+def mirror_support(model, sup):
+    return support(model, "l" if sup.side == "r" else "r", [mirror_name(p) for p in sup.points])
+
+
+def make_phase(name, u0, u1, supports, jacobians, balance=None):
+    """A Phase with the non-redundant contact rows of its supports' points
+    (jacobians: {point: (3, n_active)} at a generic posture)."""
+    pts = [p for sp_ in supports for p in sp_.points]
+    rows = rigid_contact_rows(jacobians, pts)
+    balance = balance or ("zmp" if supports else "flight")
+    return Phase(name, u0, u1, tuple(supports), tuple((p, *rows[p]) for p in pts), balance)
+
+
+def phase_table(gait, groups, path, field="gait"):
+    """The checked phase table of `gait`: [{name, start, end, contacts, balance}] with
+    start/end the normalised times (rounded like the grid, so a node at a switch is found
+    there). InputError (file, field, expectation) on a bad entry."""
+    table = gait.get("phases")
+    if not isinstance(table, list) or not table:
+        raise InputError(path, f"{field}.phases", "a list of phases {name, duration, contacts}", table)
+    out, u, names = [], 0.0, set()
+    for k, ph in enumerate(table):
+        where = f"{field}.phases.{k}"
+        name = ph.get("name")
+        if not isinstance(name, str) or not name or name in names:
+            raise InputError(path, f"{where}.name", "a phase name not used by an earlier phase", name)
+        names.add(name)
+        dur = ph.get("duration")
+        if not isinstance(dur, (int, float)) or not 0.0 < float(dur) <= 1.0:
+            raise InputError(path, f"{where}.duration", "a fraction of the step in (0, 1]", dur)
+        contacts = ph.get("contacts", [])
+        for j, g in enumerate(contacts):
+            if g not in groups:
+                raise InputError(path, f"{where}.contacts.{j}", f"a contact group of contact_groups ({', '.join(groups)})", g)
+            if not g.endswith(("_l", "_r")):
+                raise InputError(path, f"{where}.contacts.{j}", "a contact group of one foot (name ending in _l or _r)", g)
+        balance = ph.get("balance", "zmp" if contacts else "flight")
+        if balance not in BALANCE or (balance == "flight") != (not contacts):
+            raise InputError(path, f"{where}.balance", "zmp for a phase with contacts, flight for one without", balance)
+        end = round(u + float(dur), 12)
+        out.append({"name": name, "start": u, "end": end, "contacts": list(contacts), "balance": balance})
+        u = end
+    if abs(u - 1.0) > 1e-9:
+        raise InputError(path, f"{field}.phases", "durations that sum to 1 (fractions of the step)", round(u, 9))
+    out[-1]["end"] = 1.0
+    if not out[0]["contacts"]:
+        raise InputError(path, f"{field}.phases.0.contacts", "the first phase in contact (the step starts at a foot strike)", [])
+    return out
+
+
+def phase_names(gait, steps=None):
+    """Names of a gait's phases (a stride's second step: the same with suffix _2)."""
+    names = [ph["name"] for ph in gait["phases"]]
+    steps = int(gait.get("steps", 1)) if steps is None else steps
+    return names + ([f"{n}_2" for n in names] if steps == 2 else [])
+
+
+def build_phases(model, groups, gait, path, jacobians):
+    """The engine's Phases of one step (or stride, `steps: 2`) from the task's table."""
+    out = []
+    for ph in phase_table(gait, groups, path):
+        sups = []
+        for side in ("l", "r"):
+            pts = [p for g in ph["contacts"] if g.endswith("_" + side) for p in groups[g]]
+            if pts:
+                sups.append(support(model, side, pts))
+        out.append(make_phase(ph["name"], ph["start"], ph["end"], sups, jacobians, ph["balance"]))
+    if int(gait.get("steps", 1)) == 2:
+        # a stride: the step on [0, 1/2], then the same step with the sides swapped
+        first = [dataclasses.replace(ph, start=round(ph.start / 2, 12), end=round(ph.end / 2, 12)) for ph in out]
+        second = [make_phase(f"{ph.name}_2", round(0.5 + ph.start / 2, 12), round(0.5 + ph.end / 2, 12),
+                             [mirror_support(model, sp_) for sp_ in ph.supports], jacobians, ph.balance) for ph in out]
+        out = first + second
+    return out
+
+
+def end_instant(model, phases, jacobians):
+    """The instant u = 1: the other foot strikes as the first phase's did (the mirror of
+    the start; book Table 7.2, last column, for walking). The NLP has no rows there (the
+    state at T is the mirror of the state at 0); the tables use it at u = 1. A stride
+    ends as it starts (shifted by two steps)."""
+    first = phases[0]
+    if phases[-1].name.endswith("_2"):
+        return dataclasses.replace(first, name="heel_strike", start=1.0, end=1.0)
+    return make_phase("heel_strike", 1.0, 1.0, [mirror_support(model, sp_) for sp_ in first.supports], jacobians, first.balance)
+
+
+def swing_start(phases, side):
+    """Normalised time at which the foot `side` ('l'/'r') leaves the ground for the last
+    time in the step: the end of the last phase with a contact of that side (0 when it is
+    off the ground from the start, as in running's flight)."""
+    last = [ph.end for ph in phases if any(s.side == side for s in ph.supports)]
+    return max(last) if last else 0.0
