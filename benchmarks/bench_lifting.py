@@ -21,7 +21,7 @@ import pandas as pd
 
 from predyn.predict.assembled import AssembledNLP
 from predyn.tasks.lifting import build_lifting_case, load_lifting_task
-from predyn.tasks.wholebody import named_trajectory
+from predyn.tasks.named import named_trajectory
 from predyn.tasks.wholebody_run import cost_scales, solve_stages
 
 ROOT = Path(__file__).resolve().parents[1]

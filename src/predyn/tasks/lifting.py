@@ -28,7 +28,8 @@ from predyn.predict.catalogue import term_from_spec
 from predyn.predict.term_base import TermContext
 from predyn.predict.terms import glob_match
 from predyn.schemas import read_yaml, validate
-from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, _merge, case_model, case_passive, load_task_cases, ramped_guess, _neutral_points, _per_dof, _phase, _support,
+from predyn.tasks.phases import make_phase, support
+from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, _merge, case_model, case_passive, load_task_cases, ramped_guess, _neutral_points, _per_dof,
                                     assemble_groups, control_point_bounds)
 
 CASE_KEYS = ("freeze", "body", "box", "feet", "duration_s", "transcription", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal",
@@ -167,8 +168,8 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
     # 1.42 s, 0.0670; against 1.59 s, 0.0592 from here: measured)
     q_generic = model.neutral + 0.05 * np.random.default_rng(0).standard_normal(model.ndof)
     jacs = point_jacobians(dyn, active, q_generic, foot_points)
-    supports = [_support(model, s, [p for p in foot_points if p.endswith("_" + s)]) for s in ("l", "r")]
-    phase = _phase("stance", 0.0, 1.0, supports, jacs)
+    supports = [support(model, s, [p for p in foot_points if p.endswith("_" + s)]) for s in ("l", "r")]
+    phase = make_phase("stance", 0.0, 1.0, supports, jacs)
     keep = independent_rows({(p, c): jacs[p][c] for p in foot_points for c in (0, 1, 2)})
     per_point_axes = {p: [c for (q, c) in keep if q == p] for p in foot_points}
     hull = _hull_order(targets)
