@@ -7,7 +7,9 @@ dict, written to a temporary task file). The case is solved (both stages) and co
 as rule validate_lifting does (predyn.validate.lifting.run), with each Millard 2017 stoop
 trial on its own (results/mocap/stoop{1,2}/determinants.parquet and grf.parquet from the
 mocap stage: `tools/run.sh results/mocap/stoop1/determinants.parquet ...` first).
-No variant is fitted to the trials: each changes one modelling decision and the table
+Variants act on the task file as it is now (since "Upright end and iterations" in
+docs/realism.md it ends upright and the stoop case's grip has its reach: `before_upright`
+is the task without both). No variant is fitted to the trials: each changes one modelling decision and the table
 shows what that does. Prints a table and writes results/benchmarks/lifting_ablation.parquet
 (variant, trial, determinant, rms_deg, r2, end_predicted_deg, end_measured_deg, J, its, status).
 """
@@ -53,8 +55,13 @@ def _add_terms(name, *terms):
 
 
 CASE = "millard2017_stoop"
+UPRIGHT_TRUNK = {"type": "segment_inclination", "mode": "endpoint", "at": "end", "max_deg": 10.0,
+                 "segments": [["midhip", "spine1"], ["spine4", "neck_lower"]]}
 VARIANTS = {
     "default": lambda d: d,
+    # the task before the upright end and the reach of the grip (2026-12-20)
+    "before_upright": lambda d: _case({**d, "terms": [t for t in d["terms"] if t["type"] != "segment_inclination"]}, CASE,
+                                      box={**next(c for c in d["cases"] if c["name"] == CASE)["box"], "handle_height_m": 0.141}),
     "passive": lambda d: {**d, "passive_moments": {"table": "config/passive/anderson1999.yaml"}},
     "riener_edrich": lambda d: {**d, "passive_moments": {"table": "config/passive/riener_edrich1999.yaml"}},
     # the lift ends standing: trunk (pelvis to neck) and thighs within 10 deg of vertical at the end
@@ -66,6 +73,25 @@ VARIANTS = {
                                         "segments": [["midhip", "neck_lower"]]},
                                  {"type": "segment_inclination", "mode": "endpoint", "at": "end", "max_deg": 20.0,
                                   "segments": [["hip_r", "knee_r"], ["hip_l", "knee_l"]]}),
+    # the lift ends standing, measured on the trunk's own segments: the pelvis (midhip to
+    # spine1) and the thorax (spine4 to neck_lower), both vertical in the neutral standing
+    # posture, within 10 deg of vertical at the end (midhip to neck_lower alone is met by a
+    # pelvis tipped forward under an extended spine: the chord of an arc)
+    "upright_trunk": _add_terms(CASE, UPRIGHT_TRUNK),
+    "upright_trunk_thighs": _add_terms(CASE, dict(UPRIGHT_TRUNK, segments=UPRIGHT_TRUNK["segments"] + [["hip_r", "knee_r"], ["hip_l", "knee_l"]])),
+    # diagnosis of the arms' reach: the handles 0.03 m higher (the model's hand point is the
+    # palm, 0.051 m below the wrist; the finger markers that set the handles sit on the
+    # knuckles, about 0.08 m below it: 0.44 of the model's 0.183 m hand)
+    "upright_trunk_reach": lambda d: _case(_add_terms(CASE, UPRIGHT_TRUNK)(d), CASE,
+                                           box={**next(c for c in d["cases"] if c["name"] == CASE)["box"], "handle_height_m": 0.171}),
+    "reach": lambda d: _case(d, CASE, box={**next(c for c in d["cases"] if c["name"] == CASE)["box"], "handle_height_m": 0.171}),
+    # static balance at the end: accelerations zero too (the ZMP then the COM's projection)
+    "rest_accelerations": lambda d: _case(d, CASE, terms=[dict(t, accelerations=True) if t["type"] == "rest" else t
+                                                          for t in next(c for c in d["cases"] if c["name"] == CASE).get("terms", d["terms"])]),
+    # the spine's flexion normaliser 250 -> 150 N m (as its other axes): effort dearer in the spine
+    "spine_limit_150": lambda d: {**d, "torque_limits_Nm": {k: (150.0 if k == "spine*_flexion" else v) for k, v in d["torque_limits_Nm"].items()}},
+    "upright_reach_spine_150": lambda d: VARIANTS["spine_limit_150"](VARIANTS["upright_trunk_reach"](d)),
+    "upright_reach_passive": lambda d: VARIANTS["passive"](VARIANTS["upright_trunk_reach"](d)),
     "passive_upright": lambda d: VARIANTS["upright_end"](VARIANTS["passive"](d)),
     "riener_edrich_upright": lambda d: VARIANTS["upright_end"](VARIANTS["riener_edrich"](d)),
     # the book's weights are for its lift (Table 8.1: w1 0.1 effort, w2 0.9 stability); effort alone
@@ -100,6 +126,10 @@ def run_variant(name, fn, case, trials):
     summary = pd.DataFrame([{"stage": use, "success": bool(sol["success"]), "status": sol["status"],
                              "body_mass_kg": setup.body.mass}])
     pred = {"profiles": profiles_table(setup, ev), "grf": grf_table(ev), "box": box, "summary": summary}
+    names = setup.model.dof_names
+    qend = {n: float(np.degrees(ev["q"][i, -1])) for i, n in enumerate(names)}
+    end = {"end_pelvis_tilt_deg": qend["pelvis_tilt"], "end_spine_flexion_sum_deg": sum(qend[f"spine{k}_flexion"] for k in (1, 2, 3, 4)),
+           "feasible_iterations": int(stages["feasible"]["iterations"]), "optimal_solve_s": float(stages["optimal"].get("solve_s", np.nan))}
     rows = []
     for k in TRIALS:
         out = vl.run(pred, {k: trials[k]}, setup.model, title=f"{name} vs {k}", log=open("/dev/null", "w"))
@@ -114,7 +144,7 @@ def run_variant(name, fn, case, trials):
                          "end_predicted_deg": float(np.asarray(pc)[-1]) if pc is not None else np.nan,
                          "end_measured_deg": float(np.asarray(tc)[-1]) if tc is not None else np.nan,
                          "objective": float(sol["objective"]), "optimal_iterations": int(stages["optimal"]["iterations"]),
-                         "status": str(sol["status"]), "wall_s": wall})
+                         "status": str(sol["status"]), "wall_s": wall, **end})
     return rows
 
 
@@ -131,7 +161,12 @@ def main():
         print(f"[ablate] {name}: building and solving", flush=True)
         rows += run_variant(name, VARIANTS[name], args.case, trials)
         r = [x for x in rows if x["variant"] == name][0]
-        print(f"[ablate] {name}: J {r['objective']:.4f}, {r['optimal_iterations']} its, {r['wall_s']:.0f} s, {r['status']}", flush=True)
+        print(f"[ablate] {name}: J {r['objective']:.4f}, {r['feasible_iterations']}+{r['optimal_iterations']} its, {r['wall_s']:.0f} s, "
+              f"{r['status']}; end pelvis_tilt {r['end_pelvis_tilt_deg']:.1f}, spine flexion sum {r['end_spine_flexion_sum_deg']:.1f} deg", flush=True)
+        for x in rows:
+            if x["variant"] == name and x["determinant"] in ("hip_flexion", "knee_flexion", "trunk_flexion"):
+                print(f"    {x['trial']} {x['determinant']}: RMS {x['rms_deg']:.1f}, R2 {x['r2']:.2f}, end {x['end_predicted_deg']:.1f} "
+                      f"(measured {x['end_measured_deg']:.1f})", flush=True)
     table = pd.DataFrame(rows)
     if out.exists():
         prev = pd.read_parquet(out)

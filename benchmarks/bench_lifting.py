@@ -2,7 +2,7 @@
 (`box_9kg`) and of variants, and a Pareto point after the first (the weights are NLP
 parameters: no rebuild, warm started from its neighbour's optimum).
 
-    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_lifting.py [--repeats N] [--variants a,b]
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_lifting.py [--repeats N] [--variants a,b] [--cases a,b] [--out f]
 
 Prints a table and writes results/benchmarks/lifting.parquet (case, variant, n_variables,
 n_constraints, build_s, solve_s, iterations, status, wall_s, ratio). Medians over the
@@ -34,6 +34,16 @@ VARIANTS = {
     "virtual_machine": {"transcription": {"compile": "none"}},  # Jacobians and Hessians not compiled
     "hessian_ad": {},  # engine option, ENGINE below
     "mumps_pivtol": {"ipopt": {"mumps_pivtol": 1.0e-8}},  # MUMPS pivot tolerance 1e-8 (IPOPT's default 1e-6)
+    # the optimal stage's IPOPT options, one change each (issue 19: fewer iterations)
+    # (the engine's default is mu_strategy adaptive with the quality-function oracle)
+    "mu_monotone": {"ipopt_optimal": {"mu_strategy": "monotone"}},
+    "mu_oracle_loqo": {"ipopt_optimal": {"mu_oracle": "loqo"}},
+    "mu_init_1e-2": {"ipopt_optimal": {"mu_init": 1.0e-2}},
+    "mu_init_1e-4": {"ipopt_optimal": {"mu_init": 1.0e-4}},
+    "nlp_scaling_none": {"ipopt_optimal": {"nlp_scaling_method": "none"}},
+    "jacobi_scaling_off": {"transcription": {"scaling": "none"}},  # the per-variable scaling of solve_stages off
+    "acceptable_obj_1e-5": {"ipopt_optimal": {"acceptable_obj_change_tol": 1.0e-5}},
+    "no_perturb_always_cd": {"ipopt_optimal": {"perturb_always_cd": "no"}},
 }
 # AssembledNLP options of a variant the lifting task file does not set: node Hessians by
 # AD of the whole node function (before issue 19) instead of the chain rule through the
@@ -41,13 +51,13 @@ VARIANTS = {
 ENGINE = {"hessian_ad": {"hessian": "ad"}}
 
 
-def run_case(task, variant, overrides):
+def run_case(task, variant, overrides, case="box_9kg"):
     t0, c0 = time.perf_counter(), time.process_time()
     init = AssembledNLP.__init__
     if variant in ENGINE:
         AssembledNLP.__init__ = functools.partialmethod(init, **ENGINE[variant])
     try:
-        setup = build_lifting_case(task, "box_9kg", root=ROOT, overrides=overrides)
+        setup = build_lifting_case(task, case, root=ROOT, overrides=overrides)
     finally:
         AssembledNLP.__init__ = init
     stages = solve_stages(setup)
@@ -55,7 +65,7 @@ def run_case(task, variant, overrides):
     st = dict(stages)
     ok = all(r["success"] for _, r in stages)
     return setup, stages, {
-        "case": "box_9kg", "variant": variant, "n_variables": setup.nlp.n_variables, "n_constraints": setup.nlp.n_constraints,
+        "case": case, "variant": variant, "n_variables": setup.nlp.n_variables, "n_constraints": setup.nlp.n_constraints,
         "build_s": setup.build_s, "solve_s": st["feasible"]["solve_s"] + st["optimal"]["solve_s"],
         "iterations": f"{st['feasible']['iterations']}+{st['optimal']['iterations']}",
         "status": st["optimal"]["status"] if ok else f"{st['feasible']['status']} / {st['optimal']['status']}", "wall_s": wall,
@@ -83,26 +93,31 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=1)
     ap.add_argument("--variants", default=",".join(VARIANTS))
     ap.add_argument("--task", default=str(TASK))
+    ap.add_argument("--cases", default="box_9kg", help="lifting cases, comma-separated (the Pareto point after box_9kg's default)")
+    ap.add_argument("--out", default=str(ROOT / "results" / "benchmarks" / "lifting.parquet"))
     args = ap.parse_args(argv)
     task = load_lifting_task(args.task)
     rows = []
-    for variant in args.variants.split(","):
-        runs = []
-        for _ in range(args.repeats):
-            setup, stages, row = run_case(task, variant, VARIANTS[variant])
-            runs.append(row)
-            if variant == "default":
-                rows.append(pareto_point(setup, stages))
-        med = dict(runs[0])
-        for key in ("build_s", "solve_s", "wall_s", "cpu_s"):
-            med[key] = statistics.median(r[key] for r in runs)
-        rows.append(med)
+    for case in args.cases.split(","):
+        for variant in args.variants.split(","):
+            runs = []
+            for _ in range(args.repeats):
+                setup, stages, row = run_case(task, variant, VARIANTS[variant], case)
+                runs.append(row)
+                print(f"[bench] {case} {variant}: {row['iterations']} its, {row['wall_s']:.1f} s, J {row['objective']:.4f}, {row['status']}",
+                      flush=True)
+                if variant == "default" and case == "box_9kg":
+                    rows.append(pareto_point(setup, stages))
+            med = dict(runs[0])
+            for key in ("build_s", "solve_s", "wall_s", "cpu_s"):
+                med[key] = statistics.median(r[key] for r in runs)
+            rows.append(med)
     df = pd.DataFrame(rows)
-    base = df.loc[(df["variant"] == "default") & (df["case"] == "box_9kg"), "wall_s"]
-    df["ratio"] = df["wall_s"] / float(base.iloc[0]) if len(base) else float("nan")
+    base = df[df["variant"] == "default"].groupby("case")["wall_s"].first()
+    df["ratio"] = [r.wall_s / base[r.case] if r.case in base else float("nan") for r in df.itertuples()]
     pd.set_option("display.width", 200)
     print(df.to_string(index=False, float_format=lambda v: f"{v:.2f}"))
-    out = ROOT / "results" / "benchmarks" / "lifting.parquet"
+    out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     df.to_parquet(out, index=False)
     print(f"wrote {out}")

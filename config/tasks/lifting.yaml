@@ -87,6 +87,14 @@ terms:
   - {type: friction, mode: path, mu: 0.6, min_vertical_bw: 0.0}
   - {type: rest, mode: endpoint, at: start}
   - {type: rest, mode: endpoint, at: end}
+  # the lift ends standing (the task: stand up holding the box): the pelvis (midhip to
+  # spine1) and the thorax (spine4 to neck_lower), both vertical in the neutral standing
+  # posture, within a generic 10 deg of vertical at the end. Without it the stoop case
+  # ended with the pelvis tipped forward 17 deg under a spine extended 34 deg (trunk
+  # flexion -34 deg against +0.4 / +3.3 measured); the chord midhip to neck_lower within
+  # 10 deg changed nothing (an arc's chord is vertical): benchmarks/ablate_lifting.py,
+  # docs/realism.md "Upright end and iterations"
+  - {type: segment_inclination, mode: endpoint, at: end, max_deg: 10.0, segments: [[midhip, spine1], [spine4, neck_lower]]}
   - {type: hand_grip, mode: endpoint, at: start, box_at: start}
   - {type: hand_grip, mode: endpoint, at: end, box_at: end}
   # held at the inner knots: at the ends the grip fixes both hands on the handles, and the
@@ -166,7 +174,13 @@ cases:
       # lower than the subject's hands: standing upright could not reach it at the end.
       start: {height_m: 0.128, distance_m: 0.371}
       end: {height_m: 0.666, distance_m: 0.239}
-      handle_height_m: 0.141
+      # The model's hand point (the palm, 0.051 m below the wrist) holds the handle; the
+      # finger markers sit on the knuckles, 0.03 m further from the wrist (metacarpal III
+      # head at 0.45 of the hand's length, Buchholz, Armstrong & Goldstein 1992, J Biomech
+      # 25:149; the model's hand 0.183 m): the handles 0.141 + 0.03 m above the centre.
+      # With 0.141 the grip was 3 cm beyond the reach of the model's arms standing: an
+      # upright end then crawled to 800 optimal iterations; with 0.171, 65 (measured)
+      handle_height_m: 0.171
       source: "Millard et al. (2017) stoop1/stoop2 box trajectories (*_15kgBox_2D.csv) and finger markers, mean of the two trials"
     # the box ends below the hips, 0.24 m in front of the ankles: looking at it takes more
     # than the 50 deg cone (the static end posture is infeasible with it), so 80 deg here
