@@ -350,3 +350,26 @@ def test_hand_distance_is_held_at_the_inner_knots_only(setup):
     on_knots = times[np.isin(np.round(times, 12), knots)]
     assert on_knots.size and np.all((on_knots > 0) & (on_knots < 1))
     assert set(np.round(on_knots, 12)) == set(knots[(knots > 0) & (knots < 1)])
+
+
+@pytest.mark.slow
+def test_upright_end_rows_at_neutral_and_with_the_pelvis_tilted(setup):
+    """The task's upright end (segment_inclination at the end): the pelvis (midhip-spine1)
+    and thorax (spine4-neck_lower) segments are vertical in the neutral posture (rows
+    1 - cos^2 10 deg), and the pelvis tilted by theta (a rigid rotation of the pelvis, the
+    spine carried with it) tilts both by theta: rows cos^2 theta - cos^2 10 deg (closed form)."""
+    term = next(t for t in setup.terms if t.kind == "segment_inclination")
+    assert term.mode == "endpoint" and term.max_deg == 10.0
+    body = setup.body
+    na = len(body.active)
+    y = ca.SX.sym("y", 3 * na)
+    p = ca.SX.sym("p", setup.params.size)
+    f = ca.Function("f", [y, p], [term.value([NodeData(body, y, p, setup.phases[0])])])
+    names = setup.layout.dof_names
+    q0 = np.array([setup.model.joints[setup.model.joint_index(n)].neutral for n in names])
+    c10 = np.cos(np.deg2rad(10.0)) ** 2
+    for theta in (0.0, 8.0, -15.0):
+        q = q0.copy()
+        q[names.index("pelvis_tilt")] += np.deg2rad(theta)
+        rows = np.asarray(f(np.concatenate([q, np.zeros(2 * na)]), setup.p_default)).ravel()
+        assert rows == pytest.approx([np.cos(np.deg2rad(theta)) ** 2 - c10] * 2, abs=1e-9)

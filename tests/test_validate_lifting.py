@@ -289,7 +289,9 @@ def test_geometry_of_the_grip(geometry):
     """The hands hold the box above its centre (its COM, the CSV's pose): the finger
     markers sit 0.10-0.175 m (up to the half height of a 0.35 m box) above it at lift-off
     and at the end in both trials, within 2 cm of each other; the lift task's handle
-    height (config/tasks/lifting.yaml, case millard2017_stoop) is their mean."""
+    height (config/tasks/lifting.yaml, case millard2017_stoop) is their mean plus 0.03 m: the
+    model's hand point (the palm) above the knuckles, 0.45 of the hand's length from the
+    wrist (Buchholz et al. 1992) less the palm point's 0.051 m."""
     import yaml
 
     for k in ("stoop1", "stoop2"):
@@ -301,7 +303,7 @@ def test_geometry_of_the_grip(geometry):
     task = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "tasks" / "lifting.yaml").read_text())
     case = next(c for c in task["cases"] if c["name"] == "millard2017_stoop")
     m = geometry.loc["mean"]
-    assert case["box"]["handle_height_m"] == pytest.approx(m["hands_above_box_m"], abs=0.002)
+    assert case["box"]["handle_height_m"] == pytest.approx(m["hands_above_box_m"] + 0.03, abs=0.002)
     assert case["box"]["start"]["height_m"] == pytest.approx(m["h1_m"], abs=0.002)
     assert case["box"]["end"]["height_m"] == pytest.approx(m["h2_m"], abs=0.002)
 
