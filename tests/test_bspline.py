@@ -58,3 +58,19 @@ def test_constraint_grid_contains_knots():
 def test_too_few_control_points():
     with pytest.raises(ValueError, match="at least 4"):
         ClampedBSpline(3)
+
+
+def test_breakpoints_at_phase_switches():
+    from predyn.predict.bspline import breakpoints_at
+
+    inner = breakpoints_at([0.36, 0.72], 9)
+    assert len(inner) == 8 and 0.36 in inner and 0.72 in inner
+    assert np.all(np.diff((0.0, *inner, 1.0)) > 0)
+    # a spline on them: partition of unity, and clamped ends, as with uniform knots
+    sp = ClampedBSpline(12, inner)
+    u = np.linspace(0, 1, 57)
+    np.testing.assert_allclose(sp.basis(u).sum(axis=1), 1.0, atol=1e-12)
+    with pytest.raises(ValueError):
+        breakpoints_at([0.2, 0.4, 0.6], 3)  # 3 intervals cannot hold 3 switches
+    with pytest.raises(ValueError):
+        ClampedBSpline(8, (0.5, 0.4, 0.6, 0.7))

@@ -140,3 +140,17 @@ def test_zmp_rows_at_a_contact_switch():
     # the bounds: the equality is [0, 0], the rest [0, inf)
     lo, hi, _ = term.at_switch("ds", "rear").bounds(None)
     assert np.all(lo == 0.0) and np.sum(hi == 0.0) == 1 and np.sum(np.isinf(hi)) == len(rows) - 1
+
+
+def test_force_forms_are_the_zmp_forms_times_the_vertical_force():
+    """edge_moment = F_y x edge_margin and free_moment_times_fy = F_y x m_y for random
+    wrenches with F_y > 0 (the forms running uses where F_y reaches zero)."""
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        F = rng.normal(size=3) * 100.0
+        F[1] = abs(F[1]) + 1.0
+        M0 = rng.normal(size=3) * 50.0
+        a, b = tuple(rng.normal(size=2)), tuple(rng.normal(size=2))
+        zx, zz, my = ground.zmp(F, M0)
+        assert ground.edge_moment(F, M0, a, b) == pytest.approx(F[1] * ground.edge_margin(zx, zz, a, b), rel=1e-9, abs=1e-9)
+        assert ground.free_moment_times_fy(F, M0) == pytest.approx(F[1] * my, rel=1e-9, abs=1e-9)

@@ -61,7 +61,11 @@ torque_limits_Nm:
   "elbow_*": 50.0
   "forearm_*": 20.0
   default: 30.0
-transcription: {control_points: 8, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: none}
+# walking's transcription with a knot at each phase switch: a cubic's acceleration is
+# linear between knots, and the flight's centre of mass accelerates at exactly -g while
+# the stance before it pushes at 2-3 body weights (with uniform knots the flight shares an
+# interval with the stance: no feasible point found in 400 iterations)
+transcription: {control_points: 8, knots: phases, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: none}
 terms:
   # the torque limits normalise the effort; they are not path bounds here: they are peak
   # isometric strengths, and running's stance knee and ankle moments (2-3 N m/kg, largely
@@ -72,9 +76,11 @@ terms:
     mode: path
     min_height_m: 0.0
     points: [heel_med_r, heel_lat_r, ball_med_r, ball_lat_r, toe_r, heel_med_l, heel_lat_l, ball_med_l, ball_lat_l, toe_l]
-  - {type: zmp_support, mode: path, min_margin_m: 0.01}
+  # force form: the margins times F_y, which is zero at touch-down from flight and at
+  # toe-off (the ZMP itself is undefined there)
+  - {type: zmp_support, mode: path, min_margin_m: 0.01, form: force}
   - {type: friction, mode: path, mu: 0.6, min_vertical_bw: 0.0}
-  - {type: free_moment, mode: path, max_ratio_m: 0.01}
+  - {type: free_moment, mode: path, max_ratio_m: 0.01, form: force}
   - {type: arm_leg_coupling, mode: path}
   - type: self_avoidance
     mode: path

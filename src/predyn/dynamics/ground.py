@@ -92,6 +92,23 @@ def edge_margin(zx, zz, a, b):
     return -(rz * gx - rx * gz) / lib.sqrt(gx**2 + gz**2)
 
 
+def edge_moment(F, M_0, a, b):
+    """F_y x edge_margin of the ZMP of (F, M_0) (N m): the same sign as the margin while
+    F_y > 0, without the division by F_y (zero at a touch-down from flight, where the ZMP
+    is undefined and the margin's derivatives unbounded). F_y x_zmp = M_z, F_y z_zmp = -M_x."""
+    (x0, z0), (x1, z1) = a, b
+    lib = ca if _symbolic(F, M_0, x0, z0, x1, z1) else np
+    gx, gz = x1 - x0, z1 - z0
+    rx, rz = M_0[2] - x0 * F[1], -M_0[0] - z0 * F[1]
+    return -(rz * gx - rx * gz) / lib.sqrt(gx**2 + gz**2)
+
+
+def free_moment_times_fy(F, M_0):
+    """F_y x m_y (N^2 m), m_y the vertical free moment of (F, M_0) at its ZMP (see zmp):
+    M_y F_y + M_x F_x + M_z F_z, finite where F_y = 0."""
+    return M_0[1] * F[1] + M_0[0] * F[0] + M_0[2] * F[2]
+
+
 def order_counter_clockwise(points_xz):
     """Indices ordering 2-D points (x, z) counter-clockwise seen from +Y (looking down)
     around their centroid. Seen from above with X forward and Z right, counter-clockwise

@@ -81,12 +81,14 @@ class NodeGroup:
 @dataclass
 class Layout:
     """The NLP variables: control points of the active DOFs (n_a, M) column-major, then
-    auxiliary scalars by name; T fixed (s)."""
+    auxiliary scalars by name; T fixed (s); `breakpoints`: the spline's inner knots (None:
+    uniform)."""
 
     dof_names: tuple
     n_control: int
     duration: float
     aux_names: tuple = ()
+    breakpoints: tuple | None = None
 
     @property
     def n_active(self):
@@ -94,7 +96,7 @@ class Layout:
 
     @property
     def spline(self):
-        return ClampedBSpline(self.n_control)
+        return ClampedBSpline(self.n_control, self.breakpoints)
 
     @property
     def n_x(self):

@@ -133,7 +133,8 @@ class Body:
     and the values the frozen ones are held at (SI); `passive`: the passive joint moments
     (predyn.dynamics.passive) that carry part of the joint torques, or None."""
 
-    def __init__(self, model, dynamics, active, frozen_values, params, load_names=(), load_models=None, passive=None):
+    def __init__(self, model, dynamics, active, frozen_values, params, load_names=(), load_models=None, passive=None,
+                 reaction_as_wrench=False):
         self.model, self.dyn = model, dynamics
         # predyn.dynamics.passive.PassiveJointMoments or None: the tissue's share of tau
         self.passive = passive
@@ -147,6 +148,10 @@ class Body:
         self.virtual = [i for i in range(model.ndof) if i not in self.actuated]
         self.mass = float(model.total_mass)
         self.gravity = model.gravity_magnitude  # m/s^2
+        # single support: the ground reaction applied as its wrench about the origin
+        # (a gait with flight phases, whose stance starts and ends at F_y = 0) instead of
+        # at the ZMP; the same torques wherever F_y > 0
+        self.reaction_as_wrench = bool(reaction_as_wrench)
 
     def full(self, active_values, frozen=None):
         """Full (n,) vector (SX) of active values with frozen DOFs as constants."""
@@ -276,6 +281,12 @@ class NodeData:
         if self.phase is None or not self.phase.supports:
             return self.tau_raw
         tau = self.tau_raw
+        if len(self.phase.supports) == 1 and self.body.reaction_as_wrench:
+            # the whole ground wrench on the foot, about the origin: the same torques as
+            # at the ZMP with its free moment, without dividing by F_y (zero at touch-down)
+            F, M0 = self.wrench
+            s = self.phase.supports[0]
+            return tau + self.body.dyn.wrench_tau(s.frame, ca.DM.zeros(3), F, M0, q=self.q)
         for s in self.phase.supports:
             force, cop, my = self.grf[s.side]
             # the reaction on the support's body, as generalized forces (-J^T w)

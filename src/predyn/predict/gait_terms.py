@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from predyn.dynamics import ground
 from predyn.errors import InputError
 from predyn.predict.term_base import Term, _common, register
 from predyn.predict.terms import JointTorques
@@ -39,16 +40,25 @@ class FreeMoment(Term):
     needs_support = True
     kind = "free_moment"
     schema_props = {"max_ratio_m": {"type": "number", "exclusiveMinimum": 0,
-                                    "description": "c: |free moment| <= c x vertical force (m)"}}
+                                    "description": "c: |free moment| <= c x vertical force (m)"},
+                    "form": {"enum": ["zmp", "force"], "description": "zmp (default); force: one foot's rows times F_y / body weight "
+                             "(defined where F_y = 0, a touch-down from flight; N m)"}}
     ratio: float = 0.01
+    form: str = "zmp"
 
     @classmethod
     def from_spec(cls, spec, ctx):
-        return cls(**_common(spec), ratio=float(spec.get("max_ratio_m", 0.01)))
+        return cls(**_common(spec), ratio=float(spec.get("max_ratio_m", 0.01)), form=spec.get("form", "zmp"))
 
     def value(self, nodes):
         d = nodes[0]
         rows = []
+        if self.form == "force" and len(d.phase.supports) == 1:
+            # (c F_y -+ m_y) F_y / body weight: m_y F_y without the ZMP's division by F_y
+            F, M0 = d.wrench
+            fy, myfy = F[1], ground.free_moment_times_fy(F, M0)
+            bw = d.body.mass * d.body.gravity
+            return ca.vertcat(self.ratio * fy * fy / bw - myfy / bw, self.ratio * fy * fy / bw + myfy / bw)
         for s in d.phase.supports:
             f, _, my = d.grf[s.side]
             rows += [self.ratio * f[1] - my, self.ratio * f[1] + my]

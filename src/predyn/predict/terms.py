@@ -198,14 +198,18 @@ class ZmpSupport(Term):
     needs_support = True
     closed_phase = True  # path mode: also at each phase's end (assemble_groups)
     kind = "zmp_support"
-    schema_props = {"min_margin_m": {"type": "number"}}
+    schema_props = {"min_margin_m": {"type": "number"},
+                    "form": {"enum": ["zmp", "force"], "description": "zmp (default): margins in m; force: margins x F_y / body weight, "
+                             "defined where F_y = 0 (a touch-down from flight)"}}
     min_margin: float = 0.0
     order: dict = field(default_factory=dict)  # phase name -> ordered point names
     switch: tuple | None = None  # (phase ending, phase starting or None) at a switch
+    form: str = "zmp"
 
     @classmethod
     def from_spec(cls, spec, ctx):
-        return cls(**_common(spec), min_margin=float(spec.get("min_margin_m", 0.0)), order=ctx.task["polygon_order"])
+        return cls(**_common(spec), min_margin=float(spec.get("min_margin_m", 0.0)), order=ctx.task["polygon_order"],
+                   form=spec.get("form", "zmp"))
 
     def at_switch(self, ending, starting=None):
         """This term at a contact switch from phase `ending` to `starting` (names)."""
@@ -228,12 +232,18 @@ class ZmpSupport(Term):
 
     def value(self, nodes):
         d = nodes[0]
-        zx, zz, _ = d.zmp
         xz = lambda n: (d.position(n)[0], d.position(n)[2])  # noqa: E731
         edges = [e for e, _ in self.switch_rows()] if self.switch else self._edges(d.phase.name)
+        if self.form == "force":
+            F, M0 = d.wrench
+            bw = d.body.mass * d.body.gravity
+            return ca.vertcat(*[ground.edge_moment(F, M0, xz(p), xz(q)) / bw - self.min_margin * F[1] / bw for p, q in edges])
+        zx, zz, _ = d.zmp
         return ca.vertcat(*[ground.edge_margin(zx, zz, xz(p), xz(q)) for p, q in edges])
 
     def bounds(self, nodes):
+        if self.form == "force":  # rows (margin - min_margin) F_y / body weight (m)
+            return (0.0, np.inf, 1.0) if not self.switch else (0.0, np.where(np.array([e for _, e in self.switch_rows()]), 0.0, np.inf), 1.0)
         if not self.switch:
             return self.min_margin, np.inf, 1.0
         eq = np.array([e for _, e in self.switch_rows()])

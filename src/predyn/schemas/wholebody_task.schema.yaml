@@ -46,6 +46,7 @@ $defs:
     additionalProperties: false
     properties:
       control_points: {type: integer, minimum: 4}
+      knots: {enum: [uniform, phases], description: "uniform knot intervals (default), or a knot at every phase switch (predyn.predict.bspline.breakpoints_at)"}
       between: {type: integer, minimum: 0}
       gauss: {type: integer, minimum: 1}
       phase_points: {type: integer, minimum: 0, description: "extra constraint points inside each phase"}

@@ -20,6 +20,7 @@ from predyn.dynamics import ground
 from predyn.errors import InputError
 from predyn.model import load_model
 from predyn.predict.assembled import AssembledNLP, Layout, NodeGroup
+from predyn.predict.bspline import breakpoints_at
 from predyn.predict.dynamics_split import closed_form_available, inner_jacobian
 from predyn.predict.evaluation import Body, NodeData, Parameters, independent_rows, point_jacobians
 from predyn.predict.catalogue import term_from_spec, term_schema
@@ -335,16 +336,18 @@ class WholeBodySetup:
 
     # -- outputs beyond the common tables (predyn.tasks.wholebody_run.write_case) ----------
     summary_units = {"speed_m_s": "m/s", "step_length_m": "m", "zmp_inside_share": "", "min_zmp_margin_m": "m",
-                     "max_torque_limit_ratio": "", "max_torque_limit_ratio_dof": ""}
+                     "max_torque_limit_ratio": "", "max_torque_limit_ratio_dof": "", "vertical_impulse_ratio": "",
+                     "peak_vertical_grf_bw": "body weights", "flight_share": "", "max_flight_reaction_rel": ""}
 
     def summary_measures(self, ev):
         """Checks of a solved stage on the profile grid (summary columns): the share of
-        points with the ZMP inside its phase's polygon, the smallest margin, and the
+        points with the ZMP inside its phase's polygon, the smallest margin, the vertical
+        impulse, peak vertical reaction and flight residual (wholebody_run.gait_checks), the
         largest |active torque| / torque limit over the actuated DOFs (the limits are held at
         the constraint points only) with its DOF."""
-        from predyn.tasks.wholebody_run import zmp_checks
+        from predyn.tasks.wholebody_run import gait_checks, zmp_checks
 
-        out = zmp_checks(ev)
+        out = {**zmp_checks(ev), **gait_checks(self, ev)}
         if "torque_limit" in self.params:
             act = self.body.actuated
             # the limits bound the active torques (the net ones less the passive moments)
@@ -415,7 +418,6 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     # a Hessian of lambda^T tau half the size (benchmarks/bench_dynamics_formulations.py)
     dyn = make_dynamics(model, loads, formulation=case.get("dynamics", "spatial"))
     passive = case_passive(case, model, path, root)
-    body = Body(model, dyn, active, model.neutral, params, load_names, passive=passive)
     npos = _neutral_points(model, dyn)
     # a generic posture near neutral (fixed seed) for the rank tests of contact rows. (At
     # the step's optimum two touch-down rows at u = alpha are dependent, the foot being
@@ -425,6 +427,9 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     contact_names = [p.name for p in model.points if p.kind == "contact"]
     jacs = point_jacobians(dyn, active, q_generic, contact_names)
     phases = build_phases(model, data["contact_groups"], gait, path, jacs)
+    # with a flight, stance starts and ends at F_y = 0: the foot's reaction as a wrench
+    body = Body(model, dyn, active, model.neutral, params, load_names, passive=passive,
+                reaction_as_wrench=any(not ph.supports for ph in phases))
     act_names = [names[i] for i in active]
     actuated_names = [names[i] for i in body.actuated]
     tl = _per_dof(data["torque_limits_Nm"], actuated_names, None, "torque_limits_Nm", path) if "torque_limits_Nm" in data else None
@@ -505,7 +510,11 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
         # physics, not a choice: without contact nothing but gravity acts on the body
         terms.append(term_from_spec({"type": "flight", "mode": "path"}, ctx))
     trc = case["transcription"]
-    layout = Layout(tuple(act_names), int(trc["control_points"]), T)
+    n_cp = int(trc["control_points"])
+    # knots: uniform, or with a knot at every phase switch (a flight's ballistic centre of
+    # mass needs its own knot interval: a cubic's acceleration is linear between knots)
+    inner = breakpoints_at([ph.start for ph in phases[1:]], n_cp - 3) if trc.get("knots", "uniform") == "phases" else None
+    layout = Layout(tuple(act_names), n_cp, T, breakpoints=inner)
     groups_out = assemble_groups(body, layout, phases, terms, trc, params, closed_end=False, end_phase="heel_strike")
 
     lbx, ubx = control_point_bounds(model, active, frozen, layout)

@@ -175,15 +175,44 @@ def grf_table(ev):
 ZMP_INSIDE_TOL = 1e-6  # m: a grid point's ZMP counts as inside within this of an edge
 
 
+def _with_zmp(ev):
+    """The grid points that have a ZMP (not those of a flight phase)."""
+    return np.isfinite(ev["zmp"][0])
+
+
 def zmp_table(ev, tol=ZMP_INSIDE_TOL):
-    return pd.DataFrame({"time": ev["t"], "x": ev["zmp"][0], "z": ev["zmp"][1], "inside": ev["margin"] >= -tol, "margin": ev["margin"],
-                         "phase": ev["phase"]})
+    """The ZMP at the grid points in contact (a flight has none: its points are left out)."""
+    k = _with_zmp(ev)
+    return pd.DataFrame({"time": ev["t"][k], "x": ev["zmp"][0][k], "z": ev["zmp"][1][k], "inside": ev["margin"][k] >= -tol,
+                         "margin": ev["margin"][k], "phase": np.asarray(ev["phase"])[k]})
 
 
 def zmp_checks(ev):
-    """Summary columns of the ZMP on an evaluated grid: the share of points inside their
-    phase's polygon and the smallest margin (m)."""
-    return {"zmp_inside_share": float(np.mean(ev["margin"] >= -ZMP_INSIDE_TOL)), "min_zmp_margin_m": float(np.min(ev["margin"]))}
+    """Summary columns of the ZMP on an evaluated grid: the share of points (in contact)
+    inside their phase's polygon and the smallest margin (m)."""
+    m = ev["margin"][_with_zmp(ev)]
+    return {"zmp_inside_share": float(np.mean(m >= -ZMP_INSIDE_TOL)), "min_zmp_margin_m": float(np.min(m))}
+
+
+def gait_checks(setup, ev):
+    """Physics checks of a periodic step on the grid (summary columns): the vertical
+    impulse over the step / (m g T) (1 for a periodic gait: the vertical momentum returns),
+    the peak vertical ground reaction (body weights), and the largest virtual force or
+    moment over the flight phases' points (body weights, body weight x leg length; 0 when
+    the gait has no flight)."""
+    bw = setup.body.mass * setup.body.gravity
+    fy = ev["grf"]["l"][0][1] + ev["grf"]["r"][0][1]
+    flight = np.array([not _phase_named(setup, ph).supports for ph in ev["phase"]])
+    v = setup.body.virtual
+    scale = np.r_[np.full(3, bw), np.full(3, bw * _leg_length(setup))][:, None]
+    resid = np.abs(ev["tau_raw"][v][:, flight]) / scale if flight.any() else np.zeros((6, 1))
+    return {"vertical_impulse_ratio": float(np.trapezoid(fy, ev["t"]) / (bw * setup.layout.duration)),
+            "peak_vertical_grf_bw": float(fy.max() / bw), "flight_share": float(flight.mean()),
+            "max_flight_reaction_rel": float(resid.max())}
+
+
+def _phase_named(setup, name):
+    return next(ph for ph in setup.phases if ph.name == name)
 
 
 def summary_rows(setup, stages, ev_by_stage):
