@@ -97,7 +97,30 @@ VARIANTS = {
     # the book's weights are for its lift (Table 8.1: w1 0.1 effort, w2 0.9 stability); effort alone
     "effort_only": lambda d: _case(d, CASE, weights={"effort": 1.0, "stability": 0.0}),
     "moment_effort": lambda d: {**d, "terms": [dict(t, type="joint_moments") if t.get("name") == "effort" else t for t in d["terms"]]},
+    # spine discomfort (book sec. 3.7.4, predyn.predict.comfort_terms): the four spine
+    # flexions' squared deviation from neutral over their range plus the joint-limit
+    # penalties, integrated over the lift, normalised by its value at the feasible solution
+    # as the case's effort and stability are; weight w beside effort 0.1 and stability 0.9
+    **{f"spine_discomfort_{w:g}": _add_terms(CASE, {"type": "discomfort", "mode": "cost", "name": "discomfort", "weight": w,
+                                                  "dofs": ["spine*_flexion"]})
+       for w in (0.03, 0.1, 0.3, 1.0, 3.0)},
+    # the same without the joint-limit penalties (the squared deviations only)
+    "spine_discomfort_1_nolimits": _add_terms(CASE, {"type": "discomfort", "mode": "cost", "name": "discomfort", "weight": 1.0,
+                                                     "dofs": ["spine*_flexion"], "limit_penalty": False}),
+    # lumbar passive stiffness alone (Anderson 1999's lumbar set on the summed spine
+    # flexion, config/passive/lumbar_only written by this script from anderson1999.yaml)
+    "lumbar_passive": lambda d: {**d, "passive_moments": {"table": str(_lumbar_table())}},
 }
+
+
+def _lumbar_table():
+    """config/passive/anderson1999.yaml with only its lumbar sets (a results/ copy)."""
+    src = yaml.safe_load((REPO / "config" / "passive" / "anderson1999.yaml").read_text())
+    src["dofs"] = [s for s in src["dofs"] if s["reference_coordinate"].startswith("lumbar")]
+    out = REPO / "results" / "benchmarks" / "passive_lumbar_only.yaml"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(yaml.safe_dump(src, sort_keys=False))
+    return out
 
 
 def trials_input(config_path=REPO / "config" / "config.yaml", data_dir=REPO.parent / "shared" / "data"):

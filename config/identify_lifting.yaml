@@ -43,3 +43,33 @@ identify:
     train: [{trial: stoop2}]
     test: [{trial: stoop1}]
     optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 25}
+  # the book's discomfort (sec. 3.7.4; predyn.predict.comfort_terms) on the four spine
+  # flexions as a candidate beside the case's effort and stability (issue 17: the predicted
+  # spine extends to -20..-29 deg during the lift where the measured one stays flexed).
+  # benchmarks/ablate_lifting.py: with it at 0.1..1 beside effort 0.1 and stability 0.9 the
+  # spine stays at neutral and the knees straight (docs/realism.md "Spine discomfort").
+  # Three weights, two log-ratios; maxfev 10 to fit the time available (one fold ~10-15 min)
+  - name: stoop_discomfort_fold1
+    description: "millard2017_stoop: effort + stability + spine discomfort, fitted to stoop1, tested on stoop2"
+    task: config/tasks/lifting.yaml
+    case: millard2017_stoop
+    terms: [effort, stability, discomfort]
+    add_terms:
+      - {type: discomfort, name: discomfort, weight: 0.0, dofs: ["spine*_flexion"]}
+    default: {effort: 0.1, stability: 0.9, discomfort: 0.0}
+    start: {effort: 0.1, stability: 0.8, discomfort: 0.1}
+    train: [{trial: stoop1}]
+    test: [{trial: stoop2}]
+    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 10}
+  - name: stoop_discomfort_fold2
+    description: "millard2017_stoop: effort + stability + spine discomfort, fitted to stoop2, tested on stoop1"
+    task: config/tasks/lifting.yaml
+    case: millard2017_stoop
+    terms: [effort, stability, discomfort]
+    add_terms:
+      - {type: discomfort, name: discomfort, weight: 0.0, dofs: ["spine*_flexion"]}
+    default: {effort: 0.1, stability: 0.9, discomfort: 0.0}
+    start: {effort: 0.1, stability: 0.8, discomfort: 0.1}
+    train: [{trial: stoop2}]
+    test: [{trial: stoop1}]
+    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 10}
