@@ -11,6 +11,7 @@ predict:
   # whole-body tasks with ground contact (both stages in one job per case)
   wholebody_tasks:
     - config/tasks/walking.yaml
+    - config/tasks/running.yaml  # a stance and a flight phase (issue 18)
   # box lifting (feet fixed, a box carried by both hands)
   lifting_tasks:
     - config/tasks/lifting.yaml

@@ -65,7 +65,7 @@ torque_limits_Nm:
 # linear between knots, and the flight's centre of mass accelerates at exactly -g while
 # the stance before it pushes at 2-3 body weights (with uniform knots the flight shares an
 # interval with the stance: no feasible point found in 400 iterations)
-transcription: {control_points: 8, knots: phases, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: none}
+transcription: {control_points: 12, knots: phases, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: none}
 terms:
   # the torque limits normalise the effort; they are not path bounds here: they are peak
   # isometric strengths, and running's stance knee and ankle moments (2-3 N m/kg, largely
@@ -80,7 +80,9 @@ terms:
   # toe-off (the ZMP itself is undefined there)
   - {type: zmp_support, mode: path, min_margin_m: 0.01, form: force}
   - {type: friction, mode: path, mu: 0.6, min_vertical_bw: 0.0}
-  - {type: free_moment, mode: path, max_ratio_m: 0.01, form: force}
+  # no free-moment bound (walking's torsional friction, |m_y| <= 0.01 m x F_y): its rows
+  # vanish with F_y at touch-down and toe-off, and with them the optimal stage did not
+  # converge in 800 iterations (without them: 243; measured on 3_m_s)
   - {type: arm_leg_coupling, mode: path}
   - type: self_avoidance
     mode: path

@@ -237,7 +237,10 @@ class ZmpSupport(Term):
         if self.form == "force":
             F, M0 = d.wrench
             bw = d.body.mass * d.body.gravity
-            return ca.vertcat(*[ground.edge_moment(F, M0, xz(p), xz(q)) / bw - self.min_margin * F[1] / bw for p, q in edges])
+            # the margin (m) applies inside a phase; at a switch the rows are those of the
+            # zmp form (on the shared edge, inside both polygons)
+            margin = 0.0 if self.switch else self.min_margin
+            return ca.vertcat(*[ground.edge_moment(F, M0, xz(p), xz(q)) / bw - margin * F[1] / bw for p, q in edges])
         zx, zz, _ = d.zmp
         return ca.vertcat(*[ground.edge_margin(zx, zz, xz(p), xz(q)) for p, q in edges])
 

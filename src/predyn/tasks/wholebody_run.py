@@ -137,9 +137,13 @@ def _output_function(setup, phase):
     return ca.Function(f"out_{phase.name}", [y, p], outs)
 
 
+NO_ZMP_BELOW_BW = 0.01  # vertical reaction (body weights) below which a point has no ZMP
+
+
 def evaluate_grid(setup, x, p, n_points):
     """Dict of arrays on a uniform grid of n_points over [0, T]: t (N,), q, qd, qdd, tau,
-    tau_raw, tau_passive, tau_active (n, N), grf {side: (force (3, N), cop (2, N))}, zmp (2, N), margin (N,), com,
+    tau_raw, tau_passive, tau_active (n, N), grf {side: (force (3, N), cop (2, N))}, zmp (2, N), margin (N,)
+    (NaN where the vertical reaction is below NO_ZMP_BELOW_BW), com,
     the node states y (3 n_a, N) and the parameters p."""
     lay = setup.layout
     u = np.linspace(0.0, 1.0, n_points)
@@ -150,8 +154,14 @@ def evaluate_grid(setup, x, p, n_points):
         ys.append(y)
         cols.append([np.asarray(v) for v in funs[_phase_of(setup, uk).name](y, p)])
     stack = lambda k: np.hstack([c[k] for c in cols])  # noqa: E731
+    # a ZMP needs a vertical reaction: below 1 % of body weight (a flight, the instant of
+    # touch-down from one) it is undefined, NaN
+    fy = stack(5)[1] + stack(7)[1]
+    zmp, margin = stack(9), stack(10).ravel()
+    off = fy < NO_ZMP_BELOW_BW * setup.body.mass * setup.body.gravity
+    zmp[:, off], margin[off] = np.nan, np.nan
     return {"t": u * lay.duration, "q": stack(0), "qd": stack(1), "qdd": stack(2), "tau": stack(3), "tau_raw": stack(4),
-            "grf": {"r": (stack(5), stack(6)), "l": (stack(7), stack(8))}, "zmp": stack(9), "margin": stack(10).ravel(),
+            "grf": {"r": (stack(5), stack(6)), "l": (stack(7), stack(8))}, "zmp": zmp, "margin": margin,
             "com": stack(11), "tau_passive": stack(12), "tau_active": stack(3) - stack(12), "phase": [_phase_of(setup, uk).name for uk in u], "y": np.column_stack(ys), "p": np.asarray(p, float)}
 
 
