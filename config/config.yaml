@@ -12,6 +12,7 @@ predict:
   wholebody_tasks:
     - config/tasks/walking.yaml
     - config/tasks/running.yaml  # a stance and a flight phase (issue 18)
+    - config/tasks/stairs.yaml  # stair ascent: the feet on treads at two heights (issue 18)
   # box lifting (feet fixed, a box carried by both hands)
   lifting_tasks:
     - config/tasks/lifting.yaml

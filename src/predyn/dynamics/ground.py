@@ -48,10 +48,16 @@ def virtual_wrench(tau_virtual, axes, pelvis_origin):
     return F, M_o + np.cross(o, F)
 
 
-def zmp(F, M_0):
-    """ZMP (x, z) on y = 0 and the vertical free moment m_y (N m) of the wrench (F, M_0)."""
-    x = M_0[2] / F[1]
-    z = -M_0[0] / F[1]
+def zmp(F, M_0, height=0.0):
+    """ZMP (x, z) on the plane y = height (m; the ground, or a stair's tread) and the
+    vertical free moment m_y (N m) of the wrench (F, M_0): the point p = (x, height, z)
+    with M_0 = p x F + m_y e_y."""
+    if isinstance(height, (int, float)) and height == 0.0:
+        x = M_0[2] / F[1]
+        z = -M_0[0] / F[1]
+    else:
+        x = (M_0[2] + height * F[0]) / F[1]
+        z = (height * F[2] - M_0[0]) / F[1]
     m_y = M_0[1] - z * F[0] + x * F[2]
     return x, z, m_y
 

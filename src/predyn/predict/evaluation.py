@@ -119,10 +119,15 @@ class Phase:
     supports: tuple
     contact_rows: tuple = ()  # ((point, height?, velocity components), ...) from rigid_contact_rows
     balance: str = "zmp"
+    heights: tuple = ()  # ((side, ground height under that foot (m)), ...); absent: 0
 
     @property
     def contact_points(self):
         return tuple(p for s in self.supports for p in s.points)
+
+    def height(self, side):
+        """Height (m) of the ground under the foot `side` ('l'/'r') in this phase."""
+        return dict(self.heights).get(side, 0.0)
 
 
 class Body:
@@ -249,9 +254,27 @@ class NodeData:
 
     @cached_property
     def zmp(self):
-        """(x, z, m_y): ZMP on the ground (m) and the vertical free moment (N m)."""
+        """(x, z, m_y): ZMP (m) and the vertical free moment (N m) on the ground plane of
+        the node's support: y = 0, a single foot's tread, or (feet at two heights, a
+        stair's double support) the plane at their share-weighted height (see grf)."""
         F, M0 = self.wrench
-        return ground.zmp(F, M0)
+        sup = self.phase.supports if self.phase is not None else ()
+        hs = {self.phase.height(s.side) for s in sup}
+        if len(hs) <= 1:
+            return ground.zmp(F, M0, hs.pop() if hs else 0.0)
+        return ground.zmp(F, M0, self._double_support_plane[2])
+
+    @cached_property
+    def _double_support_plane(self):
+        """(share_a, share_b, height): the book's shares (by distance from the ZMP to the
+        feet) from the ZMP on the plane halfway between the feet's heights, and the
+        share-weighted height of the plane on which the split's points reproduce M_0."""
+        F, M0 = self.wrench
+        sa_, sb_ = self.phase.supports
+        ha, hb = self.phase.height(sa_.side), self.phase.height(sb_.side)
+        zx, zz, _ = ground.zmp(F, M0, 0.5 * (ha + hb))
+        sa, sb = ground.split_shares(zx, zz, self.support_xz(sa_), self.support_xz(sb_))
+        return sa, sb, sa * ha + sb * hb
 
     def support_xz(self, support):
         """Reference point (x, z) of a support: the mean of its contact points."""
@@ -270,7 +293,13 @@ class NodeData:
         if len(sup) == 1:
             return {sup[0].side: (F, (zx, zz), my)}
         a, b = self.support_xz(sup[0]), self.support_xz(sup[1])
-        sa, sb = ground.split_shares(zx, zz, a, b)
+        if self.phase.height(sup[0].side) != self.phase.height(sup[1].side):
+            # feet at two heights (Sardain & Bessonnet 2004: no single ZMP plane): the
+            # book's two-step split with the offset found on the share-weighted plane,
+            # so that sum share_i (p_i x F) + m_y e_y = M_0 with p_i on each foot's tread
+            sa, sb, _ = self._double_support_plane
+        else:
+            sa, sb = ground.split_shares(zx, zz, a, b)
         pa, pb = ground.split_points(zx, zz, a, b, sa, sb)
         return {sup[0].side: (sa * F, pa, sa * my), sup[1].side: (sb * F, pb, sb * my)}
 
@@ -290,7 +319,8 @@ class NodeData:
         for s in self.phase.supports:
             force, cop, my = self.grf[s.side]
             # the reaction on the support's body, as generalized forces (-J^T w)
-            tau = tau + self.body.dyn.wrench_tau(s.frame, ca.vertcat(cop[0], 0.0, cop[1]), force, ca.vertcat(0.0, my, 0.0), q=self.q)
+            tau = tau + self.body.dyn.wrench_tau(s.frame, ca.vertcat(cop[0], self.phase.height(s.side), cop[1]), force,
+                                                 ca.vertcat(0.0, my, 0.0), q=self.q)
         return tau
 
     @cached_property

@@ -5,7 +5,7 @@ Each registers itself in the catalogue (predyn.predict.catalogue)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
@@ -13,9 +13,9 @@ import numpy as np
 from predyn.dynamics import ground
 from predyn.errors import InputError
 from predyn.predict.term_base import Term, _common, register
-from predyn.predict.terms import JointTorques
+from predyn.predict.terms import FootClearance, JointTorques
 
-__all__ = ["FreeMoment", "PointDistance", "JointMoments", "SegmentInclination", "ball_joint_groups", "Flight"]
+__all__ = ["FreeMoment", "PointDistance", "JointMoments", "SegmentInclination", "ball_joint_groups", "Flight", "FootCop", "StairClearance"]
 
 
 def _check_points(ctx, points, kind):
@@ -241,3 +241,85 @@ class Flight(Term):
 
     def labels(self, n):
         return ["F_x", "F_y", "F_z", "M_1", "M_2", "M_3"][:n]
+
+
+@register
+@dataclass
+class FootCop(Term):
+    """Each supporting foot's centre of pressure inside that foot's own contact polygon,
+    `min_margin_m` (m) in: signed distances to its edges (x, z on the foot's tread). The
+    balance condition for contacts at two heights (a stair's double support), where the
+    ZMP of one plane does not exist (Sardain & Bessonnet 2004, IEEE Trans Syst Man Cybern A
+    34:630): the ground wrench split between the feet as the book's two-step algorithm
+    does (predyn.predict.evaluation.NodeData.grf), each share held by its own foot. On
+    level ground the split is the book's, and the share-weighted centres of pressure are
+    its ZMP (tests/test_ground.py)."""
+
+    needs_dynamics = True
+    needs_support = True
+    kind = "foot_cop"
+    schema_props = {"min_margin_m": {"type": "number"}}
+    min_margin: float = 0.0
+    order: dict = field(default_factory=dict)  # phase name -> {side: ordered point names}
+
+    @classmethod
+    def from_spec(cls, spec, ctx):
+        return cls(**_common(spec), min_margin=float(spec.get("min_margin_m", 0.0)), order=ctx.task["foot_polygons"])
+
+    def _edges(self, d):
+        out = []
+        for s in d.phase.supports:
+            o = self.order[d.phase.name][s.side]
+            out += [(s.side, o[k], o[(k + 1) % len(o)]) for k in range(len(o))]
+        return out
+
+    def value(self, nodes):
+        d = nodes[0]
+        xz = lambda n: (d.position(n)[0], d.position(n)[2])  # noqa: E731
+        rows = []
+        for side, p, q in self._edges(d):
+            cx, cz = d.grf[side][1]
+            rows.append(ground.edge_margin(cx, cz, xz(p), xz(q)))
+        return ca.vertcat(*rows)
+
+    def bounds(self, nodes):
+        return self.min_margin, np.inf, 1.0
+
+
+def _sigmoid(v):
+    return 0.5 * (1.0 + ca.tanh(0.5 * v))
+
+
+@register
+@dataclass
+class StairClearance(FootClearance):
+    """Foot points not in contact above a staircase: height >= min_height_m (m) over the
+    smoothed stair profile sum_k rise sigma((x - x_k) / width), risers at x_k (m, global:
+    the start's left heel is at x = 0), each `rise_m` high; sigma the logistic function and
+    width `edge_width_m` (default 0.01 m) the rounding of each nosing; `rise_m` defaults to
+    the task's gait.rise_m."""
+
+    kind = "stair_clearance"
+    schema_props = {**FootClearance.schema_props, "risers_x_m": {"type": "array", "items": {"type": "number"}},
+                    "rise_m": {"type": "number", "exclusiveMinimum": 0}, "edge_width_m": {"type": "number", "exclusiveMinimum": 0}}
+    risers: tuple = ()
+    rise: float = 0.0
+    width: float = 0.01
+
+    @classmethod
+    def from_spec(cls, spec, ctx):
+        base = FootClearance.from_spec(spec, ctx)
+        # the riser: the term's own, else the task's (gait.rise_m)
+        rise = float(spec.get("rise_m", ctx.task.get("rise", 0.0)))
+        if rise <= 0.0:
+            raise InputError(ctx.path, "terms.stair_clearance.rise_m", "a riser height > 0 (m), here or as gait.rise_m", rise)
+        return cls(**_common(spec), min_height=base.min_height, points=base.points, risers=tuple(float(x) for x in spec["risers_x_m"]),
+                   rise=rise, width=float(spec.get("edge_width_m", 0.01)))
+
+    def profile(self, x):
+        """Smoothed stair height (m) at x (m)."""
+        return sum(self.rise * _sigmoid((x - xk) / self.width) for xk in self.risers)
+
+    def value(self, nodes):
+        d = nodes[0]
+        return ca.vertcat(*[d.position(p)[1] - self.profile(d.position(p)[0]) for p in self._free(d)])

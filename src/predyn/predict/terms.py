@@ -126,7 +126,8 @@ class Contact(Term):
         else:
             for name, height, comps in d.phase.contact_rows:
                 if height:
-                    rows.append(d.position(name)[1])
+                    h = d.phase.height(name[-1])  # the ground (or tread) under that foot
+                    rows.append(d.position(name)[1] - h if h else d.position(name)[1])
                 rows += [d.velocity(name)[c] for c in comps]
         return ca.vertcat(*rows) if rows else ca.SX(0, 1)
 

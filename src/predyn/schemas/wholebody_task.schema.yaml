@@ -41,6 +41,12 @@ $defs:
             duration: {type: number, exclusiveMinimum: 0, maximum: 1, description: "fraction of the step"}
             contacts: {type: array, items: {type: string}, description: "contact groups on the ground; empty: a flight"}
             balance: {enum: [zmp, flight], description: "zmp (default with contacts): the ZMP terms hold; flight (no contacts): no ground reaction"}
+            heights_m:
+              type: object
+              additionalProperties: false
+              properties: {l: {oneOf: [{type: number}, {const: rise}]}, r: {oneOf: [{type: number}, {const: rise}]}}
+              description: "ground height under each foot in this phase (m; a stair's tread; default 0)"
+      rise_m: {type: number, description: "the step ends this much higher (m; stairs: the riser); pelvis_ty advances by it"}
   transcription:
     type: object
     additionalProperties: false

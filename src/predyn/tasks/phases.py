@@ -18,6 +18,10 @@ is a flight (`balance: flight`: no ground reaction, predyn.predict.gait_terms.Fl
 The step ends (u = 1) at the mirror of its first phase's contact (`end: mirrored`: the
 other foot strikes as the first one did at u = 0), and a stride (`steps: 2`) is the step
 followed by itself with the sides swapped, ending as it started (cyclic).
+
+`heights_m: {l: 0.18, r: 0.0}` on a phase gives the ground height under each foot (a
+stair's treads; default 0; `rise` for gait.rise_m); with `gait.rise_m` the step ends one rise higher (the mirror
+of the start, raised).
 """
 
 from __future__ import annotations
@@ -62,13 +66,20 @@ def mirror_support(model, sup):
     return support(model, "l" if sup.side == "r" else "r", [mirror_name(p) for p in sup.points])
 
 
-def make_phase(name, u0, u1, supports, jacobians, balance=None):
+def make_phase(name, u0, u1, supports, jacobians, balance=None, heights=None):
     """A Phase with the non-redundant contact rows of its supports' points
-    (jacobians: {point: (3, n_active)} at a generic posture)."""
+    (jacobians: {point: (3, n_active)} at a generic posture); heights: {side: ground
+    height under that foot (m)}, only the nonzero ones kept."""
     pts = [p for sp_ in supports for p in sp_.points]
     rows = rigid_contact_rows(jacobians, pts)
     balance = balance or ("zmp" if supports else "flight")
-    return Phase(name, u0, u1, tuple(supports), tuple((p, *rows[p]) for p in pts), balance)
+    hs = tuple(sorted((k, float(v)) for k, v in (heights or {}).items() if float(v) != 0.0))
+    return Phase(name, u0, u1, tuple(supports), tuple((p, *rows[p]) for p in pts), balance, hs)
+
+
+def _mirrored_heights(phase, rise):
+    """The heights of `phase` with the sides swapped, one step (rise, m) higher."""
+    return {("l" if s == "r" else "r"): phase.height(s) + rise for s in ("l", "r")}
 
 
 def phase_table(gait, groups, path, field="gait"):
@@ -94,11 +105,18 @@ def phase_table(gait, groups, path, field="gait"):
                 raise InputError(path, f"{where}.contacts.{j}", f"a contact group of contact_groups ({', '.join(groups)})", g)
             if not g.endswith(("_l", "_r")):
                 raise InputError(path, f"{where}.contacts.{j}", "a contact group of one foot (name ending in _l or _r)", g)
+        heights = dict(ph.get("heights_m", {}))
+        for side, h in heights.items():
+            if h == "rise":  # one riser up (gait.rise_m): a case changes the riser in one place
+                heights[side] = h = float(gait.get("rise_m", 0.0))
+            if side not in ("l", "r") or not isinstance(h, (int, float)):
+                raise InputError(path, f"{where}.heights_m.{side}", "a height (m) of the ground under foot l or r, or 'rise'", h)
         balance = ph.get("balance", "zmp" if contacts else "flight")
         if balance not in BALANCE or (balance == "flight") != (not contacts):
             raise InputError(path, f"{where}.balance", "zmp for a phase with contacts, flight for one without", balance)
         end = round(u + float(dur), 12)
-        out.append({"name": name, "start": u, "end": end, "contacts": list(contacts), "balance": balance})
+        out.append({"name": name, "start": u, "end": end, "contacts": list(contacts), "balance": balance,
+                    "heights": {k: float(v) for k, v in heights.items()}})
         u = end
     if abs(u - 1.0) > 1e-9:
         raise InputError(path, f"{field}.phases", "durations that sum to 1 (fractions of the step)", round(u, 9))
@@ -124,25 +142,29 @@ def build_phases(model, groups, gait, path, jacobians):
             pts = [p for g in ph["contacts"] if g.endswith("_" + side) for p in groups[g]]
             if pts:
                 sups.append(support(model, side, pts))
-        out.append(make_phase(ph["name"], ph["start"], ph["end"], sups, jacobians, ph["balance"]))
+        out.append(make_phase(ph["name"], ph["start"], ph["end"], sups, jacobians, ph["balance"], ph["heights"]))
+    rise = float(gait.get("rise_m", 0.0))
     if int(gait.get("steps", 1)) == 2:
         # a stride: the step on [0, 1/2], then the same step with the sides swapped
         first = [dataclasses.replace(ph, start=round(ph.start / 2, 12), end=round(ph.end / 2, 12)) for ph in out]
         second = [make_phase(f"{ph.name}_2", round(0.5 + ph.start / 2, 12), round(0.5 + ph.end / 2, 12),
-                             [mirror_support(model, sp_) for sp_ in ph.supports], jacobians, ph.balance) for ph in out]
+                             [mirror_support(model, sp_) for sp_ in ph.supports], jacobians, ph.balance,
+                             _mirrored_heights(ph, rise)) for ph in out]
         out = first + second
     return out
 
 
-def end_instant(model, phases, jacobians):
+def end_instant(model, phases, jacobians, rise=0.0):
     """The instant u = 1: the other foot strikes as the first phase's did (the mirror of
     the start; book Table 7.2, last column, for walking). The NLP has no rows there (the
     state at T is the mirror of the state at 0); the tables use it at u = 1. A stride
     ends as it starts (shifted by two steps)."""
     first = phases[0]
-    if phases[-1].name.endswith("_2"):
-        return dataclasses.replace(first, name="heel_strike", start=1.0, end=1.0)
-    return make_phase("heel_strike", 1.0, 1.0, [mirror_support(model, sp_) for sp_ in first.supports], jacobians, first.balance)
+    if phases[-1].name.endswith("_2"):  # (a stride of stairs would end 2 rises up)
+        return dataclasses.replace(first, name="heel_strike", start=1.0, end=1.0,
+                                   heights=tuple((k, v + 2 * rise) for k, v in first.heights))
+    return make_phase("heel_strike", 1.0, 1.0, [mirror_support(model, sp_) for sp_ in first.supports], jacobians, first.balance,
+                      _mirrored_heights(first, rise))
 
 
 def swing_start(phases, side):

@@ -329,15 +329,21 @@ class WholeBodySetup:
     @property
     def summary_columns(self):
         """Task-specific columns of summary.parquet."""
-        return {"speed_m_s": float(self.gait["speed_m_s"]), "step_length_m": float(self.gait["step_length_m"])}
+        out = {"speed_m_s": float(self.gait["speed_m_s"]), "step_length_m": float(self.gait["step_length_m"])}
+        if "rise_m" in self.gait:
+            out["rise_m"] = float(self.gait["rise_m"])
+        return out
 
     def initial_guess(self):
         return initial_guess(self)
 
     # -- outputs beyond the common tables (predyn.tasks.wholebody_run.write_case) ----------
-    summary_units = {"speed_m_s": "m/s", "step_length_m": "m", "zmp_inside_share": "", "min_zmp_margin_m": "m",
-                     "max_torque_limit_ratio": "", "max_torque_limit_ratio_dof": "", "vertical_impulse_ratio": "",
-                     "peak_vertical_grf_bw": "body weights", "flight_share": "", "max_flight_reaction_rel": ""}
+    @property
+    def summary_units(self):
+        units = {"speed_m_s": "m/s", "step_length_m": "m", "zmp_inside_share": "", "min_zmp_margin_m": "m",
+                 "max_torque_limit_ratio": "", "max_torque_limit_ratio_dof": "", "vertical_impulse_ratio": "",
+                 "peak_vertical_grf_bw": "body weights", "flight_share": "", "max_flight_reaction_rel": ""}
+        return {**units, "rise_m": "m"} if "rise_m" in self.gait else units
 
     def summary_measures(self, ev):
         """Checks of a solved stage on the profile grid (summary columns): the share of
@@ -438,7 +444,8 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
 
     # mirror map for symmetry, foot targets from the neutral stance
     neg = data.get("symmetry", {}).get("negate", [])
-    adv = {"pelvis_tx": L}
+    rise = float(gait.get("rise_m", 0.0))  # stairs: the step ends one riser higher
+    adv = {"pelvis_tx": L, **({"pelvis_ty": rise} if rise else {})}
     mirror = []
     for n in act_names:
         partner = mirror_name(n)
@@ -478,7 +485,18 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     # stride ends as it starts
     first = polygon_order[phases[0].name]
     polygon_order["heel_strike"] = list(first) if steps == 2 else [mirror_name(p) for p in reversed(first)]
-    ctx_task = {"mirror": mirror, "polygon_order": polygon_order, "targets": targets}
+    # each foot's own polygon per phase (the foot_cop balance condition of stairs)
+    foot_polygons = {}
+    for ph in phases:
+        foot_polygons[ph.name] = {}
+        for sup in ph.supports:
+            pts = list(sup.points)
+            order = ground.order_counter_clockwise([(npos[p][0], npos[p][2]) for p in pts])
+            foot_polygons[ph.name][sup.side] = [pts[i] for i in order]
+    # u = 1: the start mirrored (the mirror reverses the orientation); a stride ends as it starts
+    foot_polygons["heel_strike"] = dict(foot_polygons[phases[0].name]) if steps == 2 else \
+        {("l" if sd == "r" else "r"): [mirror_name(p) for p in reversed(o)] for sd, o in foot_polygons[phases[0].name].items()}
+    ctx_task = {"mirror": mirror, "polygon_order": polygon_order, "targets": targets, "foot_polygons": foot_polygons, "rise": rise}
     ctx = TermContext(model, body, params, ctx_task, str(path), actuated_names, tl)
     terms = []
     from predyn.identify.weights import apply_weights_from
@@ -522,7 +540,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     nlp = AssembledNLP(layout, groups_out, params.size, lbx, ubx, options=opts, progress=progress,
                        compiler=trc.get("compile", "none"), hessian=trc.get("hessian", "split"),
                        id_jacobian=trc.get("id_jacobian", "ad"))
-    setup = WholeBodySetup(task, case, model, body, layout, phases + [end_instant(model, phases, jacs)], params, nlp, terms, gait,
+    setup = WholeBodySetup(task, case, model, body, layout, phases + [end_instant(model, phases, jacs, rise)], params, nlp, terms, gait,
                            case.get("initial", {}),
                            params.pack(), 0.0, None if data_dir is None else Path(data_dir))
     setup.build_s = time.perf_counter() - t_build

@@ -128,12 +128,18 @@ def _output_function(setup, phase):
         else:
             rows += [ca.SX.zeros(3), ca.SX.zeros(2) * np.nan]
     order = next((t.order for t in setup.terms if t.kind == "zmp_support"), None)
+    cop = next((t for t in setup.terms if t.kind == "foot_cop"), None)
     if order and phase.supports:
         verts = [(d.position(n)[0], d.position(n)[2]) for n in order[phase.name]]
         margin = ca.mmin(ca.vertcat(*ground.support_margins(zx, zz, verts)))
+    elif cop is not None and phase.supports:
+        # feet at two heights: the smallest margin of a foot's centre of pressure in its foot
+        margin = ca.mmin(cop.value([d]))
     else:
         margin = ca.SX(np.nan)
-    outs = [d.q, d.qd, d.qdd, d.tau, d.tau_raw, *rows, ca.vertcat(zx, zz), margin, d.com, d.tau_passive]
+    heights = {phase.height(s.side) for s in phase.supports}
+    plane = (heights.pop() if len(heights) == 1 else d._double_support_plane[2]) if heights else 0.0
+    outs = [d.q, d.qd, d.qdd, d.tau, d.tau_raw, *rows, ca.vertcat(zx, zz), margin, d.com, d.tau_passive, plane]
     return ca.Function(f"out_{phase.name}", [y, p], outs)
 
 
@@ -162,7 +168,7 @@ def evaluate_grid(setup, x, p, n_points):
     zmp[:, off], margin[off] = np.nan, np.nan
     return {"t": u * lay.duration, "q": stack(0), "qd": stack(1), "qdd": stack(2), "tau": stack(3), "tau_raw": stack(4),
             "grf": {"r": (stack(5), stack(6)), "l": (stack(7), stack(8))}, "zmp": zmp, "margin": margin,
-            "com": stack(11), "tau_passive": stack(12), "tau_active": stack(3) - stack(12), "phase": [_phase_of(setup, uk).name for uk in u], "y": np.column_stack(ys), "p": np.asarray(p, float)}
+            "com": stack(11), "tau_passive": stack(12), "zmp_height": stack(13).ravel(), "tau_active": stack(3) - stack(12), "phase": [_phase_of(setup, uk).name for uk in u], "y": np.column_stack(ys), "p": np.asarray(p, float)}
 
 
 def profiles_table(setup, ev):
@@ -276,6 +282,7 @@ def mirror_full(setup, q, advance=True):
         out[i] = sign * q[k]
     if advance:
         out[names.index("pelvis_tx")] += float(setup.gait["step_length_m"])
+        out[names.index("pelvis_ty")] += float(setup.gait.get("rise_m", 0.0))
     return out
 
 
@@ -298,10 +305,12 @@ def write_case(setup, stages, out, metadata, progress=None):
     write_table(out["summary"], pd.DataFrame(rows), units, meta, schema="summary")
     write_table(out["profiles"], profiles_table(setup, ev), {}, meta, schema="profiles")
     g = grf_table(ev)
-    g.insert(g.columns.get_loc("cop_z"), "cop_y", np.where(np.isnan(g["cop_x"]), np.nan, 0.0))
+    # each foot's centre of pressure lies on the ground (or tread) under it
+    tread = np.concatenate([[_phase_named(setup, ph).height(side) for side in ("l", "r")] for ph in ev["phase"]])  # grf_table: l, r per time
+    g.insert(g.columns.get_loc("cop_z"), "cop_y", np.where(np.isnan(g["cop_x"]), np.nan, tread))
     write_table(out["grf"], g, {}, meta, schema="grf")
     z = zmp_table(ev)
-    z.insert(2, "y", 0.0)
+    z.insert(2, "y", ev["zmp_height"][_with_zmp(ev)])  # the ground, or the plane of a stair's support
     write_table(out["zmp"], z, {"margin": "m", "inside": "", "phase": ""}, meta, schema="zmp")
     write_named(out["feasible_x"], setup, by_stage["feasible"], meta, "feasible")
     if "solution_x" in out:
