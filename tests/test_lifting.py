@@ -226,9 +226,9 @@ def test_box_distance_against_sampled_surface():
 
 @pytest.mark.slow
 def test_foot_targets_place_and_turn_the_feet(setup):
-    from predyn.tasks.wholebody import _neutral_points
+    from predyn.tasks.wholebody import neutral_points
 
-    npos = _neutral_points(setup.model, setup.body.dyn)
+    npos = neutral_points(setup.model, setup.body.dyn)
     pts = ["heel_med_r", "heel_lat_r", "ball_med_r", "ball_lat_r", "heel_med_l", "heel_lat_l", "ball_med_l", "ball_lat_l"]
     same = foot_targets(setup.model, npos, pts)
     for p in pts:

@@ -28,18 +28,20 @@ def wholebody():
     return model, make_dynamics(model)
 
 
-def _jacobians(model, points):
+def _task_phases(model, path, **gait):
+    """(phases, groups, gait, jacobians) of a task file's table (gait fields overridden)."""
+    data = read_yaml(path)
+    groups = data["contact_groups"]
     # rank tests only need generic rows: a random (fixed seed) matrix per point
     rng = np.random.default_rng(1)
-    return {p: rng.standard_normal((3, 20)) for p in points}
+    jac = {p: rng.standard_normal((3, 20)) for g in groups.values() for p in g}
+    gait = {**data["gait"], **gait}
+    return build_phases(model, groups, gait, path, jac), groups, gait, jac
 
 
 def test_walking_table_gives_the_book_phases(wholebody):
     model, _ = wholebody
-    data = read_yaml(WALKING)
-    groups = data["contact_groups"]
-    jac = _jacobians(model, [p for g in groups.values() for p in g])
-    phases = build_phases(model, groups, data["gait"], WALKING, jac)
+    phases, groups, gait, jac = _task_phases(model, WALKING)
     assert [(ph.name, ph.start, ph.end) for ph in phases] == [("double_support", 0.0, 0.2), ("rear_foot", 0.2, 0.6),
                                                                ("fore_foot", 0.6, 1.0)]
     assert [sorted(s.side for s in ph.supports) for ph in phases] == [["l", "r"], ["l"], ["l"]]
@@ -49,17 +51,14 @@ def test_walking_table_gives_the_book_phases(wholebody):
     assert set(hs.contact_points) == {"heel_med_r", "heel_lat_r", "ball_med_l", "ball_lat_l", "toe_l"}
     assert swing_start(phases, "r") == pytest.approx(0.2)
     # a stride: the step on [0, 1/2], its mirror on [1/2, 1]
-    stride = build_phases(model, groups, {**data["gait"], "steps": 2}, WALKING, jac)
+    stride = _task_phases(model, WALKING, steps=2)[0]
     assert [(ph.start, ph.end) for ph in stride] == [(0.0, 0.1), (0.1, 0.3), (0.3, 0.5), (0.5, 0.6), (0.6, 0.8), (0.8, 1.0)]
     assert set(stride[4].contact_points) == {"heel_med_r", "heel_lat_r", "ball_med_r", "ball_lat_r"}
 
 
 def test_running_table_has_a_flight(wholebody):
     model, _ = wholebody
-    data = read_yaml(RUNNING)
-    groups = data["contact_groups"]
-    jac = _jacobians(model, [p for g in groups.values() for p in g])
-    phases = build_phases(model, groups, data["gait"], RUNNING, jac)
+    phases = _task_phases(model, RUNNING)[0]
     flight = phases[-1]
     assert flight.supports == () and flight.balance == "flight" and flight.end == 1.0
     assert swing_start(phases, "r") == 0.0  # the right foot is off the ground all step

@@ -29,7 +29,7 @@ from predyn.predict.term_base import TermContext
 from predyn.predict.terms import glob_match
 from predyn.schemas import read_yaml, validate
 from predyn.tasks.phases import make_phase, support
-from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, _merge, case_model, case_passive, load_task_cases, ramped_guess, _neutral_points, _per_dof,
+from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, merge_over, case_model, case_passive, load_task_cases, ramped_guess, neutral_points, per_dof_patterns,
                                     assemble_groups, control_point_bounds)
 
 CASE_KEYS = ("freeze", "body", "box", "feet", "duration_s", "transcription", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal",
@@ -133,7 +133,7 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
     load_lifting_task, or a path)."""
     t_build = time.perf_counter()
     task = task if isinstance(task, WholeBodyTask) else load_lifting_task(task)
-    case = _merge(task.case(case_name), overrides or {})
+    case = merge_over(task.case(case_name), overrides or {})
     data, path = task.data, task.path
     model = case_model(task, case, root)
     T = float(case["duration_s"])
@@ -156,7 +156,7 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
     load_models = {"box_r": box.hand_load, "box_l": box.hand_load}
     body = Body(model, dyn, active, model.neutral, params, [ld.name for ld in loads], load_models,
                 passive=case_passive(case, model, path, root))
-    npos = _neutral_points(model, dyn)
+    npos = neutral_points(model, dyn)
 
     feet = case["feet"]
     foot_points = feet["points"]
@@ -176,7 +176,7 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
 
     act_names = [names[i] for i in active]
     actuated_names = [names[i] for i in body.actuated]
-    tl = _per_dof(data["torque_limits_Nm"], actuated_names, None, "torque_limits_Nm", path)
+    tl = per_dof_patterns(data["torque_limits_Nm"], actuated_names, None, "torque_limits_Nm", path)
     ctx_task = {"polygon_order": {"stance": hull}, "box": box, "box_positions": positions, "root": str(root)}
     ctx = TermContext(model, body, params, ctx_task, str(path), actuated_names, tl)
     terms = []

@@ -49,10 +49,10 @@ class WholeBodyTask:
         return self.cases[name]
 
 
-def _merge(base, over):
+def merge_over(base, over):
     out = copy.deepcopy(base)
     for k, v in over.items():
-        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else copy.deepcopy(v)
+        out[k] = merge_over(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else copy.deepcopy(v)
     return out
 
 
@@ -108,7 +108,7 @@ def load_task_cases(path, schema, case_keys):
     for k, c in enumerate(data["cases"]):
         if c["name"] in cases:
             raise InputError(path, f"cases.{k}.name", "a case name used once", c["name"])
-        case = _merge({key: data[key] for key in case_keys if key in data}, {key: v for key, v in c.items() if key != "name"})
+        case = merge_over({key: data[key] for key in case_keys if key in data}, {key: v for key, v in c.items() if key != "name"})
         case["name"] = c["name"]
         _check_terms(case["terms"], path, f"cases.{k}")
         cases[c["name"]] = case
@@ -128,7 +128,7 @@ def _check_terms(terms, path, where):
 NAMED_TIMES = {"wholebody": ("start", "end", "mid_swing"), "lifting": ("start", "end")}
 
 
-def _model_for_checks(task):
+def model_for_checks(task):
     """The task's model file, read and validated at parse time (cached per file version):
     a missing or bad model stops the run before any job."""
     from predyn.tasks.spec import _model_once, _model_path
@@ -185,7 +185,7 @@ def check_task_names(task):
     load, before any build."""
     data, path = task.data, task.path
     kind = data.get("kind", "wholebody")
-    mfile, model = _model_for_checks(task)
+    mfile, model = model_for_checks(task)
     dofs = list(model.dof_names)
     points = {p.name: p for p in model.points}
     contact_points = [n for n, p in points.items() if p.kind == "contact"]
@@ -287,7 +287,7 @@ def is_wholebody_task(path):
 
 
 # -- building ---------------------------------------------------------------------------
-def _per_dof(spec, names, default, what, path):
+def per_dof_patterns(spec, names, default, what, path):
     """Per-DOF values from a mapping of shell patterns (first match wins) or a scalar."""
     if isinstance(spec, (int, float)):
         return np.full(len(names), float(spec))
@@ -377,7 +377,7 @@ class WholeBodySetup:
         walking_figures(self, ev, rows, directory)
 
 
-def _neutral_points(model, dyn):
+def neutral_points(model, dyn):
     n = model.ndof
     pos = np.asarray(dyn.points(model.neutral, np.zeros(n), np.zeros(n))[0])
     return {p.name: pos[:, k] for k, p in enumerate(model.points)}
@@ -388,7 +388,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     published data (normative curves for the initial guess; optional)."""
     t_build = time.perf_counter()
     task = task if isinstance(task, WholeBodyTask) else load_wholebody_task(task)
-    case = _merge(task.case(case_name), overrides or {})
+    case = merge_over(task.case(case_name), overrides or {})
     data, path = task.data, task.path
     model = case_model(task, case, root)
     gait = dict(case["gait"])
@@ -424,7 +424,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     # a Hessian of lambda^T tau half the size (benchmarks/bench_dynamics_formulations.py)
     dyn = make_dynamics(model, loads, formulation=case.get("dynamics", "spatial"))
     passive = case_passive(case, model, path, root)
-    npos = _neutral_points(model, dyn)
+    npos = neutral_points(model, dyn)
     # a generic posture near neutral (fixed seed) for the rank tests of contact rows. (At
     # the step's optimum two touch-down rows at u = alpha are dependent, the foot being
     # flat; rank tests at the neutral posture avoid that but ended in worse optima: step
@@ -438,7 +438,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
                 reaction_as_wrench=any(not ph.supports for ph in phases))
     act_names = [names[i] for i in active]
     actuated_names = [names[i] for i in body.actuated]
-    tl = _per_dof(data["torque_limits_Nm"], actuated_names, None, "torque_limits_Nm", path) if "torque_limits_Nm" in data else None
+    tl = per_dof_patterns(data["torque_limits_Nm"], actuated_names, None, "torque_limits_Nm", path) if "torque_limits_Nm" in data else None
     if tl is not None:
         tl = tl * body_strength_scale(task, case)
 

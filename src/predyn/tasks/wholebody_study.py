@@ -99,7 +99,7 @@ def check_studies(studies, where="config"):
     (0, 100) and a row of the anthropometry table)."""
     import jsonschema
 
-    from predyn.tasks.wholebody import _model_for_checks, load_wholebody_task
+    from predyn.tasks.wholebody import model_for_checks, load_wholebody_task
 
     out = {}
     for k, study in enumerate(studies or []):
@@ -111,7 +111,7 @@ def check_studies(studies, where="config"):
         if study["case"] not in task.cases:
             raise InputError(where, f"{field}.case", f"a case of {study['task']} ({', '.join(task.cases)})", study["case"])
         par = study["parameter"]
-        schemas = _value_schemas(task, *_model_for_checks(task))
+        schemas = _value_schemas(task, *model_for_checks(task))
         if par not in schemas:
             raise InputError(where, f"{field}.parameter", f"a parameter the task {study['task']} has a field for", par)
         target, schema = schemas[par]
