@@ -77,6 +77,9 @@ VARIANTS = {
     # permuting scaling as well
     "mumps_pivtol": {"ipopt": {"mumps_pivtol": 1.0e-8}},
     "mumps_pivtol_noperm": {"ipopt": {"mumps_pivtol": 1.0e-8, "mumps_permuting_scaling": 0}},
+    # SPRAL (in CasADi's IPOPT here) instead of MUMPS: IPOPT's time outside the function
+    # evaluations is most of the solve (optimal stage: 9.9 of 16.9 s)
+    "spral": {"ipopt": {"linear_solver": "spral"}},
 }
 
 
