@@ -258,11 +258,17 @@ class NodeData:
         the node's support: y = 0, a single foot's tread, or (feet at two heights, a
         stair's double support) the plane at their share-weighted height (see grf)."""
         F, M0 = self.wrench
+        return ground.zmp(F, M0, self.zmp_plane)
+
+    @cached_property
+    def zmp_plane(self):
+        """Height (m) of the plane the ZMP is found on: 0 without supports, the tread of the
+        supporting feet when they share one, else the share-weighted height (see grf)."""
         sup = self.phase.supports if self.phase is not None else ()
         hs = {self.phase.height(s.side) for s in sup}
         if len(hs) <= 1:
-            return ground.zmp(F, M0, hs.pop() if hs else 0.0)
-        return ground.zmp(F, M0, self._double_support_plane[2])
+            return hs.pop() if hs else 0.0
+        return self._double_support_plane[2]
 
     @cached_property
     def _double_support_plane(self):

@@ -1,6 +1,8 @@
 """Terms of the realism work (issue 17; docs/realism.md has what each changed): the
 ground's vertical free moment bounded by torsional friction, minimum distances between
-the legs in the ground plane, the effort on joint moment vectors, segments near vertical.
+the legs in the ground plane, the effort on joint moment vectors, segments near vertical;
+and those of the new gaits (issue 18): a flight's zero ground reaction, each foot's centre
+of pressure in its own foot (contacts at two heights), the swing foot above a staircase.
 Each registers itself in the catalogue (predyn.predict.catalogue)."""
 
 from __future__ import annotations
@@ -253,7 +255,7 @@ class FootCop(Term):
     34:630): the ground wrench split between the feet as the book's two-step algorithm
     does (predyn.predict.evaluation.NodeData.grf), each share held by its own foot. On
     level ground the split is the book's, and the share-weighted centres of pressure are
-    its ZMP (tests/test_ground.py)."""
+    its ZMP (tests/test_stairs.py)."""
 
     needs_dynamics = True
     needs_support = True

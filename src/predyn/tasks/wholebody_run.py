@@ -137,9 +137,7 @@ def _output_function(setup, phase):
         margin = ca.mmin(cop.value([d]))
     else:
         margin = ca.SX(np.nan)
-    heights = {phase.height(s.side) for s in phase.supports}
-    plane = (heights.pop() if len(heights) == 1 else d._double_support_plane[2]) if heights else 0.0
-    outs = [d.q, d.qd, d.qdd, d.tau, d.tau_raw, *rows, ca.vertcat(zx, zz), margin, d.com, d.tau_passive, plane]
+    outs = [d.q, d.qd, d.qdd, d.tau, d.tau_raw, *rows, ca.vertcat(zx, zz), margin, d.com, d.tau_passive, d.zmp_plane]
     return ca.Function(f"out_{phase.name}", [y, p], outs)
 
 
