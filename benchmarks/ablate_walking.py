@@ -112,6 +112,14 @@ VARIANTS = {
     # ASIS-PSIS plane 9.9 deg anterior); the effort by DOF shows what the anterior tilt saves
     "tilt_held": lambda d: _terms(d, add=[{"type": "dof_value", "mode": "path", "dof": "pelvis_tilt", "value": 0.0,
                                            "tolerance": 3.0, "unit": "deg"}]),
+    # whole-body angular momentum about the COM (Herr & Popovic 2008: small in all three
+    # directions in walking), normalised by M V H, as a cost next to the effort (three
+    # weights: its size relative to the effort is not known; each row says what it does)
+    **{f"angular_momentum_{w:g}": _with({"type": "angular_momentum", "mode": "cost", "weight": float(w)}) for w in (10, 100, 1000)},
+    # head stability: the head's accelerations (four points, front and back) as a cost next
+    # to the effort (Dorn et al. 2015's criteria include it), two weights
+    **{f"head_stability_{w:g}": _with({"type": "point_acceleration", "mode": "cost", "weight": float(w),
+                                       "points": ["head_front_r", "head_front_l", "head_back_r", "head_back_l"]}) for w in (1, 10)},
     "pelvis_held": lambda d: _terms(d, add=[{"type": "dof_value", "mode": "path", "dof": "pelvis_rotation", "value": 0.0,
                                              "tolerance": 6.0, "unit": "deg"}]),
 }
@@ -149,7 +157,7 @@ def run_variant(name, fn, case, data_dir, seed=None, noise=0.03):
     iq = setup.model.dof_names.index("pelvis_rotation")
     print(f"[ablate] {name}: pelvis_rotation range (deg) {np.rad2deg(ev['q'][iq].min()):.1f}..{np.rad2deg(ev['q'][iq].max()):.1f}",
           flush=True)
-    row = {"variant": name, "case": case, "status": opt["status"], "objective": opt["objective"],
+    row = {"variant": name, "case": case, "status": opt["status"], **_angular_momentum(setup, ev), "objective": opt["objective"],
            "feasible_iterations": stages["feasible"]["iterations"], "optimal_iterations": opt["iterations"], "wall_s": wall,
            "zmp_inside_share": zmp["zmp_inside_share"], "min_zmp_margin_m": zmp["min_zmp_margin_m"], **effort}
     for r in cmp.itertuples(index=False):
@@ -161,6 +169,18 @@ def run_variant(name, fn, case, data_dir, seed=None, noise=0.03):
     ref.update({f"{r.quantity}:min": r.min_reference for r in cmp.itertuples(index=False)})
     row["_profiles"] = profiles_table(setup, ev).assign(tau_passive=np.concatenate(list(ev["tau_passive"])))
     return row, ref, curves
+
+
+def _angular_momentum(setup, ev):
+    """Peak |H| / (M V H) per global axis over the step (Herr & Popovic's normalisation)."""
+    from predyn.dynamics.momentum import angular_momentum_function
+    from predyn.predict.momentum_terms import standing_com_height
+
+    f = angular_momentum_function(setup.body.dyn)
+    q, qd = np.asarray(ev["q"]), np.asarray(ev["qd"])
+    H = np.asarray(f.map(q.shape[1])(q, qd)[0])
+    mvh = setup.body.mass * float(setup.gait["speed_m_s"]) * standing_com_height(setup.model, setup.body.dyn)
+    return {f"angular_momentum_{a}:peak": float(np.abs(H[k]).max() / mvh) for k, a in enumerate("xyz")}
 
 
 SHOW = ["pelvic_rotation", "pelvic_obliquity", "pelvic_tilt", "hip_flexion_l", "hip_adduction_l", "knee_flexion_l",

@@ -18,6 +18,7 @@ import casadi as ca
 import numpy as np
 
 from predyn.dynamics import ground
+from predyn.dynamics.momentum import angular_momentum_function
 
 
 @dataclass
@@ -224,6 +225,11 @@ class NodeData:
     @cached_property
     def com(self):
         return self.body.dyn.com(self.q, self.qd, self.qdd)[0]
+
+    @cached_property
+    def angular_momentum(self):
+        """(3,) kg m^2/s: the whole-body angular momentum about the COM, global axes."""
+        return angular_momentum_function(self.body.dyn)(self.q, self.qd)[0]
 
     @cached_property
     def axes(self):

@@ -496,7 +496,8 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     # u = 1: the start mirrored (the mirror reverses the orientation); a stride ends as it starts
     foot_polygons["heel_strike"] = dict(foot_polygons[phases[0].name]) if steps == 2 else \
         {("l" if sd == "r" else "r"): [mirror_name(p) for p in reversed(o)] for sd, o in foot_polygons[phases[0].name].items()}
-    ctx_task = {"mirror": mirror, "polygon_order": polygon_order, "targets": targets, "foot_polygons": foot_polygons, "rise": rise}
+    ctx_task = {"mirror": mirror, "polygon_order": polygon_order, "targets": targets, "foot_polygons": foot_polygons, "rise": rise,
+                "speed_m_s": gait.get("speed_m_s")}
     ctx = TermContext(model, body, params, ctx_task, str(path), actuated_names, tl)
     terms = []
     from predyn.identify.weights import apply_weights_from
