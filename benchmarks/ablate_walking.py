@@ -120,6 +120,10 @@ VARIANTS = {
     # to the effort (Dorn et al. 2015's criteria include it), two weights
     **{f"head_stability_{w:g}": _with({"type": "point_acceleration", "mode": "cost", "weight": float(w),
                                        "points": ["head_front_r", "head_front_l", "head_back_r", "head_back_l"]}) for w in (1, 10)},
+    # the book's mechanical energy (eq. 5.8, |tau qd| of the active torques) and joint
+    # accelerations (smoothness) next to the effort, two weights each
+    **{f"mechanical_energy_{w:g}": _with({"type": "mechanical_energy", "mode": "cost", "weight": float(w)}) for w in (1, 10)},
+    **{f"joint_acceleration_{w:g}": _with({"type": "joint_acceleration", "mode": "cost", "weight": float(w)}) for w in (0.01, 0.1)},
     "pelvis_held": lambda d: _terms(d, add=[{"type": "dof_value", "mode": "path", "dof": "pelvis_rotation", "value": 0.0,
                                              "tolerance": 6.0, "unit": "deg"}]),
 }

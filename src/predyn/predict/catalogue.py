@@ -12,7 +12,8 @@ import predyn.predict.lifting_terms  # noqa: F401
 import predyn.predict.strength_terms  # noqa: F401
 import predyn.predict.gait_terms  # noqa: F401
 import predyn.predict.comfort_terms  # noqa: F401  (the book's discomfort, sec. 3.7.4)
-import predyn.predict.momentum_terms  # noqa: F401  (whole-body angular momentum)
+import predyn.predict.momentum_terms  # noqa: F401  (whole-body angular momentum, point accelerations)
+import predyn.predict.performance_terms  # noqa: F401  (the book's mechanical energy, smoothness)
 from predyn.predict.term_base import COMMON_SCHEMA, TERMS
 
 __all__ = ["TERMS", "term_from_spec", "term_schema"]
