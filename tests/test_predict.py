@@ -7,7 +7,7 @@ from scipy.integrate import simpson
 from predyn.errors import InputError
 from predyn.tasks import build_case, load_task
 from predyn.tasks.reference import reference_errors
-from predyn.tasks.run import profiles_table, run_feasible, run_optimal
+from predyn.tasks.run import run_feasible, run_optimal, solution_profiles
 
 from conftest import REPO
 
@@ -36,7 +36,7 @@ def pendulum_case1(pendulum):
     out = {}
     for obj in ("effort", "minmax", "mintime", "constant"):
         setup, sol, r1, r2 = solve(pendulum, f"case1_{obj}")
-        out[obj] = (setup, sol, r1, r2, profiles_table(setup, sol, 201))
+        out[obj] = (setup, sol, r1, r2, solution_profiles(setup, sol, 201))
     return out
 
 
@@ -94,7 +94,7 @@ def test_pendulum_case4_recovers_q_and_qd(pendulum):
     for obj in ("effort", "minmax"):
         setup, sol, _, row = solve(pendulum, f"case4_{obj}")
         assert row["success"]
-        err = reference_errors(profiles_table(setup, sol, 201), setup.truth, ["q1"])
+        err = reference_errors(solution_profiles(setup, sol, 201), setup.truth, ["q1"])
         assert err["eps_q"] < 0.02 and err["eps_qd"] < 0.04, (obj, err)
 
 
@@ -128,7 +128,7 @@ def test_time_scales_with_inverse_sqrt_of_torque_limit(time_optimal):
 def lift():
     spec = load_task(TASKS / "arm2_lift.yaml")
     setup, sol, r1, r2 = solve(spec, "lift")
-    return spec, setup, sol, r1, r2, profiles_table(setup, sol, 201)
+    return spec, setup, sol, r1, r2, solution_profiles(setup, sol, 201)
 
 
 def test_lift_torques_satisfy_closed_form_two_link_equations(lift):

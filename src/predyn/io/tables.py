@@ -14,6 +14,7 @@ Table contracts (`summary`, `profiles`, `grf`, `zmp`) ship with the package as
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import platform
@@ -35,6 +36,7 @@ from predyn.schemas import read_yaml, validate
 
 __all__ = [
     "write_table",
+    "write_tables",
     "read_table",
     "config_hash",
     "table_schema",
@@ -321,7 +323,26 @@ def write_table(path, data, units, metadata=None, schema=None):
     The write is atomic (temporary file + os.replace) and byte-reproducible. Returns the
     Path written.
     """
-    path = Path(path)
+    return write_tables([(path, data, units, metadata, schema)])[0]
+
+
+def write_tables(entries):
+    """Write several tables as one: entries are (path, data, units, metadata, schema)
+    tuples, each as write_table's arguments. Every table is built and checked before any
+    file is written, and all are written to temporary files before the first is moved
+    onto its path: an error in any of them (bad column, unit, schema) leaves none of the
+    targets written or changed. Returns the Paths written."""
+    tables = [(Path(e[0]), _arrow_table(Path(e[0]), *e[1:])) for e in entries]
+    with contextlib.ExitStack() as stack:
+        for path, table in tables:
+            tmp = stack.enter_context(atomic_output(path))
+            pq.write_table(table, tmp, **_PARQUET_OPTIONS)
+    return [path for path, _ in tables]
+
+
+def _arrow_table(path, data, units, metadata=None, schema=None):
+    """The Arrow table write_table writes: columns checked against `schema`, units as
+    field metadata, provenance and the predyn.* keys as schema metadata."""
     names, arrays = _columns(data, path)
     contract = None
     if schema is not None:
@@ -342,10 +363,7 @@ def write_table(path, data, units, metadata=None, schema=None):
 
     fields = [pa.field(n, a.type, metadata={"unit": col_units[n]}) for n, a in zip(names, arrays)]
     arrow_schema = pa.schema(fields, metadata={k: meta[k] for k in sorted(meta)})
-    table = pa.Table.from_arrays(arrays, schema=arrow_schema)
-    with atomic_output(path) as tmp:
-        pq.write_table(table, tmp, **_PARQUET_OPTIONS)
-    return path
+    return pa.Table.from_arrays(arrays, schema=arrow_schema)
 
 
 def read_table(path, columns=None):

@@ -3,7 +3,8 @@
 
 Stage 1 writes the NLP variables (`feasible_x.parquet`) and its summary row; stage 2 writes
 the contract's `summary.parquet` (both stages), `profiles.parquet`, `recording.rrd` and,
-optionally, the profile figure. Every writer is atomic (predyn.io).
+optionally, the profile figure, through the engines' one writer of a case's tables
+(predyn.tasks.case_tables.write_case_tables). Every writer is atomic (predyn.io).
 """
 
 from __future__ import annotations
@@ -11,10 +12,10 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
-from predyn.io import config_hash, plot_profiles, read_table, write_recording, write_table
-from predyn.tasks.run import SUMMARY_UNITS, load_point_table, profiles_table, run_feasible, run_optimal
+from predyn.io import config_hash, plot_profiles, read_table, write_recording
+from predyn.tasks.case_tables import write_case_tables
+from predyn.tasks.run import SUMMARY_UNITS, load_point_table, run_feasible, run_optimal, solution_profiles
 
 __all__ = ["case_metadata", "read_feasible", "run_case", "summary_units", "write_feasible", "write_optimal"]
 
@@ -45,9 +46,9 @@ def summary_units(setup, stage):
 
 def write_feasible(setup, sol, row, meta, x_path, summary_path=None):
     """Stage-1 files: the NLP variables (flat) and the one-row summary (if summary_path)."""
-    write_table(x_path, {"x": sol.x_flat}, {"x": "mixed (variables of the NLP)"}, meta)
-    if summary_path is not None:
-        write_table(summary_path, pd.DataFrame([row]), summary_units(setup, "feasible"), meta, schema="summary")
+    write_case_tables({"x": x_path, "summary": summary_path}, meta,
+                      summary=[row] if summary_path is not None else None, summary_units=summary_units(setup, "feasible"),
+                      tables={"x": ({"x": sol.x_flat}, {"x": "mixed (variables of the NLP)"}, None, None)})
 
 
 def read_feasible(x_path, summary_path):
@@ -62,36 +63,29 @@ def write_optimal(setup, feasible, sol, row, meta, summary_path, profiles_path, 
     Returns the profiles DataFrame."""
     spec = setup.spec
     n_points = int(spec.data.get("output", {}).get("profile_points", 101))
-    prof = profiles_table(setup, sol, n_points)
+    prof = solution_profiles(setup, sol, n_points)
     summary = [dict(feasible), dict(row)]
     for r in summary:
         r["success"] = bool(r["success"])
-    write_table(summary_path, pd.DataFrame(summary), summary_units(setup, "optimal"), meta, schema="summary")
     # a failed stage has no solution: its profiles are the last iterate, for diagnosis
     if row["success"]:
         stage = "optimal"
     else:
         stage = "optimal iterate (failed, not a solution)" if feasible["success"] else "feasible iterate (failed, not a solution)"
-    write_table(profiles_path, prof, {}, {**meta, "solution_stage": stage, "solution_success": bool(row["success"])},
-                schema="profiles")
-    times = np.unique(prof["time"].to_numpy())
 
-    def wide(col):
-        return prof.pivot(index="time", columns="dof", values=col)[setup.model.dof_names].to_numpy()
+    def recording(path):
+        times = np.unique(prof["time"].to_numpy())
+        q, tau = (prof.pivot(index="time", columns="dof", values=c)[setup.model.dof_names].to_numpy() for c in ("q", "tau"))
+        write_recording(path, setup.model, times, q, tau, loads=load_point_table(setup, sol, q.T),
+                        properties={k: str(v) for k, v in meta.items()}, dynamics=setup.transcription.dynamics)
 
-    write_recording(
-        recording_path,
-        setup.model,
-        times,
-        wide("q"),
-        wide("tau"),
-        loads=load_point_table(setup, sol, wide("q").T),
-        properties={k: str(v) for k, v in meta.items()},
-        dynamics=setup.transcription.dynamics,
-    )
+    files = {"recording": recording}
     if figure_path is not None:
         title = f"{spec.name}/{setup.name}: {row['status']}, T = {row['T']:.4f} s"
-        plot_profiles(prof, figure_path, title=title, model=setup.model, torque_limits=setup.torque_limits)
+        files["figure"] = lambda path: plot_profiles(prof, path, title=title, model=setup.model, torque_limits=setup.torque_limits)
+    write_case_tables({"summary": summary_path, "profiles": profiles_path, "recording": recording_path, "figure": figure_path},
+                      meta, summary=summary, summary_units=summary_units(setup, "optimal"), profiles=prof,
+                      solution_metadata={"solution_stage": stage, "solution_success": bool(row["success"])}, files=files)
     return prof
 
 

@@ -15,9 +15,11 @@ import numpy as np
 import pandas as pd
 
 from predyn.predict.problem import Solution
+from predyn.tasks.case_tables import SUMMARY_UNITS as CASE_SUMMARY_UNITS
+from predyn.tasks.case_tables import profiles_table
 
 # units of the columns the contract leaves open (objective: that of the objective terms)
-SUMMARY_UNITS = {"max_violation": "constraint units", "objective_terms": "", "iterate_T": "s"}
+SUMMARY_UNITS = {**CASE_SUMMARY_UNITS, "iterate_T": "s"}
 
 
 def summary_row(setup, sol, stage, build_s, wall_s, status=None, success=None):
@@ -82,29 +84,17 @@ def profile_function(setup, n_points):
     return ca.Function("profiles", [pb.x, pb.p], [t, g.q, g.qd, g.qdd, g.tau_id], ["x", "p"], ["t", "q", "qd", "qdd", "tau"])
 
 
-def profiles_table(setup, sol, n_points=101):
-    """Long table (time, dof, q, qd, qdd, tau) of a solution on a uniform time grid."""
+def solution_profiles(setup, sol, n_points=101):
+    """The profiles table (predyn.tasks.case_tables.profiles_table) of a solution on a
+    uniform time grid of n_points."""
     out = profile_function(setup, n_points)(x=sol.x_flat, p=sol.p_flat)
-    t = np.asarray(out["t"]).ravel()
-    names = setup.model.dof_names
-    frames = []
-    for i, name in enumerate(names):
-        frames.append(pd.DataFrame({
-            "time": t,
-            "dof": name,
-            "q": np.asarray(out["q"])[i],
-            "qd": np.asarray(out["qd"])[i],
-            "qdd": np.asarray(out["qdd"])[i],
-            "tau": np.asarray(out["tau"])[i],
-            "dof_type": setup.model.joints[i].type,
-        }))
-    return pd.concat(frames, ignore_index=True)
+    return profiles_table(setup.model, out["t"], *(np.asarray(out[k]) for k in ("q", "qd", "qdd", "tau")))
 
 
 def load_point_table(setup, sol, q):
     """Global positions (m) and forces (N) of the task's external loads over time, for the
     recording: [{name, point (N, 3), force (N, 3)}]. q: (n_dof, N) joint values on the
-    profile grid (those of profiles_table, so the solution is evaluated once)."""
+    profile grid (those of solution_profiles, so the solution is evaluated once)."""
     tr = setup.transcription
     if not tr.loads:
         return []

@@ -17,6 +17,7 @@ import pandas as pd
 
 from predyn.dynamics import ground
 from predyn.predict.evaluation import NodeData
+from predyn.tasks.case_tables import SUMMARY_UNITS, profiles_table, write_case_tables
 from predyn.tasks.named import map_named, named_trajectory
 from predyn.tasks.phases import mirror_name
 
@@ -169,13 +170,6 @@ def evaluate_grid(setup, x, p, n_points):
             "com": stack(11), "tau_passive": stack(12), "zmp_height": stack(13).ravel(), "tau_active": stack(3) - stack(12), "phase": [_phase_of(setup, uk).name for uk in u], "y": np.column_stack(ys), "p": np.asarray(p, float)}
 
 
-def profiles_table(setup, ev):
-    names = setup.model.dof_names
-    frames = [pd.DataFrame({"time": ev["t"], "dof": n, "q": ev["q"][i], "qd": ev["qd"][i], "qdd": ev["qdd"][i], "tau": ev["tau"][i],
-                            "dof_type": setup.model.joints[i].type}) for i, n in enumerate(names)]
-    return pd.concat(frames, ignore_index=True)
-
-
 def grf_table(ev):
     frames = []
     for side in ("r", "l"):
@@ -285,10 +279,9 @@ def mirror_full(setup, q, advance=True):
 
 
 def write_case(setup, stages, out, metadata, progress=None):
-    """Write summary, profiles, grf, zmp, feasible_x (and recording, figures when their
-    paths are in `out`) for a solved case. out: {name: path}."""
-    from predyn.io.tables import write_table
-
+    """Write summary, profiles, grf, zmp, feasible_x (and solution_x, the setup's extra
+    tables, recording, figures when their paths are in `out`) for a solved case, through
+    predyn.tasks.case_tables.write_case_tables. out: {name: path}."""
     progress = progress or (lambda m: None)
     n_points = int(setup.task.data.get("output", {}).get("profile_points", 101))
     by_stage = dict(stages)
@@ -298,46 +291,52 @@ def write_case(setup, stages, out, metadata, progress=None):
     evs = {s: (ev if s == use else evaluate_grid(setup, r["x"], r["p"], n_points)) for s, r in stages if r["success"]}
     rows = summary_rows(setup, stages, evs)
     meta = dict(metadata, solution_stage=use if sol["success"] else f"{use} (failed; the iterate, for diagnosis)")
-    units = {**setup.summary_units, "objective": "", "max_violation": "constraint units", "worst_constraint": "", "objective_terms": "", "peak_tau_Nm": "N m",
+    units = {**setup.summary_units, **SUMMARY_UNITS, "objective": "", "worst_constraint": "", "peak_tau_Nm": "N m",
              "body_mass_kg": "kg", "n_active_dofs": "", "max_virtual_residual_rel": ""}
-    write_table(out["summary"], pd.DataFrame(rows), units, meta, schema="summary")
-    write_table(out["profiles"], profiles_table(setup, ev), {}, meta, schema="profiles")
     g = grf_table(ev)
     # each foot's centre of pressure lies on the ground (or tread) under it
     tread = np.concatenate([[_phase_named(setup, ph).height(side) for side in ("l", "r")] for ph in ev["phase"]])  # grf_table: l, r per time
     g.insert(g.columns.get_loc("cop_z"), "cop_y", np.where(np.isnan(g["cop_x"]), np.nan, tread))
-    write_table(out["grf"], g, {}, meta, schema="grf")
     z = zmp_table(ev)
     z.insert(2, "y", ev["zmp_height"][_with_zmp(ev)])  # the ground, or the plane of a stair's support
-    write_table(out["zmp"], z, {"margin": "m", "inside": "", "phase": ""}, meta, schema="zmp")
-    write_named(out["feasible_x"], setup, by_stage["feasible"], meta, "feasible")
+    tables = {"grf": (g, {}, "grf", None), "zmp": (z, {"margin": "m", "inside": "", "phase": ""}, "zmp", None),
+              "feasible_x": named_table(setup, by_stage["feasible"], "feasible")}
     if "solution_x" in out:
-        write_named(out["solution_x"], setup, sol, meta, use)
+        tables["solution_x"] = named_table(setup, sol, use)
     for name, (table, table_units) in setup.extra_tables(ev).items():
         if name in out:
-            write_table(out[name], table, table_units, meta)
+            tables[name] = (table, table_units, None, None)
+    files = {}
     if "recording" in out:
-        setup.write_recording(ev, out["recording"], {k: str(v) for k, v in meta.items()})
+        files["recording"] = lambda path: setup.write_recording(ev, path, {k: str(v) for k, v in meta.items()})
     if "figures" in out:
-        setup.write_figures(ev, rows, out["figures"])
+        files["figures"] = lambda path: setup.write_figures(ev, rows, path)
+    write_case_tables(out, meta, summary=rows, summary_units=units,
+                      profiles=profiles_table(setup.model, ev["t"], ev["q"], ev["qd"], ev["qdd"], ev["tau"]),
+                      tables=tables, files=files)
     progress(f"wrote {Path(out['summary']).parent}")
     return ev, rows
 
 
-def write_named(path, setup, result, meta, stage):
-    """A stage's solution as a named trajectory table: one row per active DOF (`dof`),
-    its control points P0..P{M-1} (rad or m); T, the stage and its success, and the
-    auxiliary variables (JSON) in the metadata. `read_named` reads it back."""
+def named_table(setup, result, stage):
+    """A stage's solution as a named trajectory table, as write_case_tables' table entry
+    (data, units, schema, metadata): one row per active DOF (`dof`), its control points
+    P0..P{M-1} (rad or m); T, the stage and its success, and the auxiliary variables
+    (JSON) in the metadata. `read_named` reads it back."""
     import json
-
-    from predyn.io.tables import write_table
 
     named = named_trajectory(setup, result["x"])
     P = named["P"]
     aux = {n: float(np.atleast_1d(named[n])[0]) for n in setup.layout.aux_names}
-    write_table(path, {"dof": list(named["dof_names"]), **{f"P{k}": P[:, k] for k in range(P.shape[1])}},
-                {f"P{k}": "rad or m" for k in range(P.shape[1])},
-                {**meta, "T_s": named["T"], "stage": stage, "success": str(bool(result["success"])), "aux": json.dumps(aux)})
+    return ({"dof": list(named["dof_names"]), **{f"P{k}": P[:, k] for k in range(P.shape[1])}},
+            {f"P{k}": "rad or m" for k in range(P.shape[1])}, None,
+            {"T_s": named["T"], "stage": stage, "success": str(bool(result["success"])), "aux": json.dumps(aux)})
+
+
+def write_named(path, setup, result, meta, stage):
+    """Write a stage's solution as a named trajectory table (`named_table`) at `path`,
+    with the metadata `meta`."""
+    write_case_tables({"x": path}, meta, tables={"x": named_table(setup, result, stage)})
 
 
 def read_named(path):
