@@ -46,6 +46,7 @@ import numpy as np
 
 from predyn.dynamics.recursive import Dynamics
 from predyn.errors import InputError
+from predyn.predict.solver import ipopt_options, nlp_solver
 
 __all__ = [
     "IK_DEFAULTS",
@@ -455,19 +456,19 @@ class IKSolver:
         pvec = ca.vertcat(*[ca.vec(p) for p in params])
         self._pack = ca.Function("pack", params, [pvec])
         if method == "ipopt":
-            opts = {
-                "ipopt.print_level": 0,
-                "print_time": False,
-                "ipopt.sb": "yes",
-                "ipopt.tol": self.tol,
-                "ipopt.max_iter": self.max_iter,
-                "ipopt.mu_strategy": "adaptive",
-                "ipopt.warm_start_init_point": "yes",
-                "ipopt.warm_start_bound_push": 1e-9,
-                "ipopt.warm_start_mult_bound_push": 1e-9,
-                "ipopt.mu_init": 1e-4,
-            }
-            self._nlp = ca.nlpsol("ik", "ipopt", {"x": x, "p": pvec, "f": f}, opts)
+            # the shared defaults with this solver's tolerance and iterations, warm starts
+            # from the previous frame, and IPOPT's own constr_viol_tol and Hessian option
+            opts = ipopt_options(
+                tol=self.tol,
+                max_iter=self.max_iter,
+                warm_start_init_point="yes",
+                warm_start_bound_push=1e-9,
+                warm_start_mult_bound_push=1e-9,
+                mu_init=1e-4,
+                constr_viol_tol=None,
+                hessian_approximation=None,
+            )
+            self._nlp = nlp_solver("ik", {"x": x, "p": pvec, "f": f}, opts)
         elif method != "trf":
             raise InputError("<ik config>", "method", "'ipopt' or 'trf'", method)
 

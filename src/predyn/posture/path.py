@@ -28,6 +28,7 @@ import casadi as ca
 import numpy as np
 
 from predyn.predict.bspline import ClampedBSpline
+from predyn.predict.solver import ipopt_options, nlp_solver
 
 PATH_UNITS = {"time": "s", "dof": "", "q": "rad", "qd": "rad/s", "qdd": "rad/s^2"}
 TRACE_UNITS = {"time": "s", "path_x": "m", "path_y": "m", "path_z": "m", "hand_x": "m", "hand_y": "m", "hand_z": "m", "distance_m": "m"}
@@ -110,8 +111,8 @@ def solve_path(problem, start, end, objective, duration_s=1.0, control_points=8,
         av = ca.sqrt(Qd**2 + 1e-6)
         f = f + w["inconsistency"] * ca.sum1(ca.sum2((ca.fabs(Qd / av - ca.DM(trend) @ ca.DM.ones(1, samples)) + 1) * av))
     g = ca.vertcat(*gs)
-    opts = {"ipopt": {**problem.ipopt, "max_iter": 500}, "print_time": False, "error_on_fail": False}
-    solver = ca.nlpsol("posture_path", "ipopt", {"x": ca.vec(X), "f": f, "g": g}, opts)
+    opts = ipopt_options(problem.options, max_iter=500)  # the posture problem's, more iterations
+    solver = nlp_solver("posture_path", {"x": ca.vec(X), "f": f, "g": g}, opts)
     build_s = time.perf_counter() - t0
     x0 = sp.interpolate_linear(qa, qb)[:, 1:-1]  # eq. 3.23
     lb = np.repeat(task.lower[:, None], M - 2, axis=1)

@@ -30,16 +30,16 @@ import numpy as np
 
 from predyn.dynamics import Dynamics
 from predyn.posture.spec import MEASURES
+from predyn.predict.solver import ipopt_options, nlp_solver
 
-DEFAULT_IPOPT = {
-    "tol": 1e-8,
+# the posture problems' IPOPT settings over the shared defaults (predict.solver.IPOPT_DEFAULTS;
+# tol 1e-8, exact Hessian and the quiet output come from there); a task's `ipopt` and the
+# `ipopt` argument go over these
+POSTURE_IPOPT = {
     "acceptable_tol": 1e-6,
     "max_iter": 100,
-    "print_level": 0,
-    "sb": "yes",
     "mu_strategy": "monotone",
     "mu_init": 1e-3,
-    "hessian_approximation": "exact",
     "bound_relax_factor": 0.0,
     "constr_viol_tol": 1e-10,
 }
@@ -75,7 +75,9 @@ class PostureProblem:
         t0 = time.perf_counter()
         self.warm_multipliers = warm_multipliers
         self.task = task
-        self.ipopt = {**DEFAULT_IPOPT, **(task.data.get("ipopt") or {}), **(ipopt or {})}
+        # options of the posture solvers (error_on_fail False: a failed solve is a result)
+        self.options = ipopt_options({"error_on_fail": False}, {"ipopt": POSTURE_IPOPT}, {"ipopt": task.data.get("ipopt") or {}}, {"ipopt": ipopt or {}})
+        self.ipopt = {k[len("ipopt."):]: v for k, v in self.options.items() if k.startswith("ipopt.")}  # IPOPT's part, by name
         self.dyn = Dynamics(task.model)
         nf, model = task.nf, task.model
         q = ca.SX.sym("q", nf)
@@ -150,17 +152,17 @@ class PostureProblem:
         gori = [ca.dot(P["u"], ra)] if planar else [ca.dot(P["u"], ra), ca.dot(P["v"], ra)]
         gori.append(ca.dot(P["d"], ra))
         self._gpos, self._gori = gpos, ca.vertcat(*gori)
-        opts = {"ipopt": self.ipopt, "print_time": False, "error_on_fail": False}
-        self.solver = ca.nlpsol("posture", "ipopt", {"x": q, "p": p, "f": f, "g": gpos}, opts)
-        self.solver_ori = ca.nlpsol("posture_ori", "ipopt", {"x": q, "p": p, "f": f, "g": ca.vertcat(gpos, self._gori)}, opts)
+        opts = self.options
+        self.solver = nlp_solver("posture", {"x": q, "p": p, "f": f, "g": gpos}, opts)
+        self.solver_ori = nlp_solver("posture_ori", {"x": q, "p": p, "f": f, "g": ca.vertcat(gpos, self._gori)}, opts)
         # closest reachable point: min ||x - t||^2 + ||Ra - d||^2 (if oriented) + tiny pull to q_N
         reg = 1e-14 * ca.sumsqr(q - P["q_neutral"])
         dist2 = ca.sumsqr(x - P["t"])
         # (a zero-residual least squares converges slowly near a reachable target: a reachable
         # closest point is handed back to the posture problem, which lands on the target)
-        copts = {**opts, "ipopt": {**self.ipopt, "tol": 1e-10, "acceptable_tol": 1e-8, "max_iter": 60, "nlp_scaling_method": "none"}}
-        self.closest = ca.nlpsol("closest", "ipopt", {"x": q, "p": p, "f": dist2 + reg}, copts)
-        self.closest_ori = ca.nlpsol("closest_ori", "ipopt", {"x": q, "p": p, "f": dist2 + ca.sumsqr(ra - P["d"]) + reg}, copts)
+        copts = ipopt_options(opts, tol=1e-10, acceptable_tol=1e-8, max_iter=60, nlp_scaling_method="none")
+        self.closest = nlp_solver("closest", {"x": q, "p": p, "f": dist2 + reg}, copts)
+        self.closest_ori = nlp_solver("closest_ori", {"x": q, "p": p, "f": dist2 + ca.sumsqr(ra - P["d"]) + reg}, copts)
         self._tree = None
         self.nearest_samples(np.zeros(3), 1)  # the joint-box samples (closest-point starts), built now
         self.build_s = time.perf_counter() - t0

@@ -30,16 +30,12 @@ import numpy as np
 import scipy.sparse as sp
 
 from predyn.predict.bspline import ClampedBSpline
+from predyn.predict.solver import ipopt_options, nlp_solver
 
-IPOPT_OPTIONS = {
-    "ipopt.print_level": 0,
-    "ipopt.sb": "yes",
-    "ipopt.tol": 1e-6,
-    "ipopt.constr_viol_tol": 1e-8,
-    "ipopt.max_iter": 1000,
-    "ipopt.mu_strategy": "adaptive",
-    "print_time": False,
-}
+# the whole-body engine's differences from the shared IPOPT_DEFAULTS (predict.solver): a
+# looser tolerance, fewer iterations, and no explicit Hessian option (IPOPT's own
+# default, exact, applies unless a stage asks for limited-memory)
+IPOPT_OPTIONS = ipopt_options(tol=1e-6, max_iter=1000, hessian_approximation=None)
 
 
 @dataclass
@@ -561,7 +557,7 @@ class AssembledNLP:
             if exact:
                 full["hess_lag"] = fz["hess_lag"]
             t0 = time.perf_counter()
-            self._solvers[key] = ca.nlpsol("predyn_wholebody", "ipopt", {"x": fz["x"], "p": fz["p"], "f": fz["f"], "g": fz["g"]}, full)
+            self._solvers[key] = nlp_solver("predyn_wholebody", {"x": fz["x"], "p": fz["p"], "f": fz["f"], "g": fz["g"]}, full)
             self.timing["nlpsol_s"] = self.timing.get("nlpsol_s", 0.0) + time.perf_counter() - t0
             self._timing_files[id(self._solvers[key])] = opts.get("ipopt.output_file")
         return self._solvers[key]

@@ -1,4 +1,4 @@
-"""Compiled-NLP cache: build an IPOPT nlpsol once per problem shape, reuse it in other
+"""Compiled-NLP cache: build an IPOPT solver once per problem shape, reuse it in other
 processes (each Snakemake job of a study is its own process).
 
 Why compiled code and not `Function.save`: the expanded (SX) solver of the two-link lift
@@ -45,7 +45,7 @@ from pathlib import Path
 
 import casadi as ca
 
-__all__ = ["CacheConfig", "active_cache", "cached_nlpsol", "find_compiler", "nlp_cache", "nlp_key"]
+__all__ = ["CacheConfig", "active_cache", "cached_build", "find_compiler", "nlp_cache", "nlp_key"]
 
 FORMAT = 1  # bump when the entry layout changes
 # compilers tried by compiler="auto": only fast ones (gcc -O0 needs about 80 s for the
@@ -186,17 +186,20 @@ def _compile(solver, tmpdir, cmd, progress):
     return lib
 
 
-def cached_nlpsol(cache, name, plugin, nlp, opts, progress=None):
-    """nlpsol(name, plugin, nlp, opts) through the compiled cache `cache` (a CacheConfig
-    or a directory). Returns (solver, info) with info = {"cache": "hit" | "miss" | "busy"
-    | "off" | "error", "key": ..., "entry": path or None, "detail": text}."""
+def cached_build(cache, nlp, opts, build, plugin="ipopt", progress=None):
+    """The solver `build(nlp, opts)` through the compiled cache `cache` (a CacheConfig
+    or a directory): `build` is called with the NLP dict (in-memory solver) or with the
+    path of the entry's compiled library and the options for it (a cache hit); it is
+    predyn.predict.solver's nlpsol, the only one (this module keys, compiles and loads).
+    Returns (solver, info) with info = {"cache": "hit" | "miss" | "busy" | "off" |
+    "error", "key": ..., "entry": path or None, "detail": text}."""
     progress = progress or (lambda msg: None)
     if not isinstance(cache, CacheConfig):
         cache = CacheConfig(Path(cache))
     cmd = find_compiler(cache.compiler)
     if cmd is None:
         progress(f"NLP cache off: no compiler for {cache.compiler!r} (install tcc, or set the compiler)")
-        return ca.nlpsol(name, plugin, nlp, opts), {"cache": "off", "key": None, "entry": None, "detail": f"no compiler ({cache.compiler})"}
+        return build(nlp, opts), {"cache": "off", "key": None, "entry": None, "detail": f"no compiler ({cache.compiler})"}
     n_x, n_g = int(nlp["x"].numel()), int(nlp["g"].numel())
     key = nlp_key(nlp, plugin, opts, cmd)
     root = Path(cache.dir)
@@ -204,7 +207,7 @@ def cached_nlpsol(cache, name, plugin, nlp, opts, progress=None):
     info = {"key": key, "entry": str(entry)}
 
     def load():
-        solver = ca.nlpsol(name, plugin, str(entry / "nlp.so"), _load_opts(opts))
+        solver = build(str(entry / "nlp.so"), _load_opts(opts))
         if int(solver.size1_in("x0")) != n_x:
             raise RuntimeError(f"cached solver has {solver.size1_in('x0')} variables, expected {n_x}")
         return solver
@@ -224,13 +227,13 @@ def cached_nlpsol(cache, name, plugin, nlp, opts, progress=None):
             fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
             progress("NLP cache: another process is compiling this NLP; building in memory")
-            return ca.nlpsol(name, plugin, nlp, opts), {**info, "cache": "busy", "detail": "entry being built elsewhere"}
+            return build(nlp, opts), {**info, "cache": "busy", "detail": "entry being built elsewhere"}
         if _check_entry(entry, key, n_x, n_g):  # finished while we looked
             with contextlib.suppress(Exception):
                 return load(), {**info, "cache": "hit", "detail": "after lock"}
         for stale in root.glob(f".{key}.*"):  # left by a killed build (we hold the lock)
             shutil.rmtree(stale, ignore_errors=True)
-        solver = ca.nlpsol(name, plugin, nlp, opts)
+        solver = build(nlp, opts)
         tmp = Path(tempfile.mkdtemp(prefix=f".{key}.", dir=root))
         try:
             lib = _compile(solver, tmp, cmd, progress)

@@ -12,18 +12,8 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from predyn.predict.cache import active_cache, cached_nlpsol
-
-DEFAULT_IPOPT = {
-    "ipopt.print_level": 0,
-    "ipopt.sb": "yes",
-    "ipopt.tol": 1e-8,
-    "ipopt.constr_viol_tol": 1e-8,
-    "ipopt.max_iter": 3000,
-    "ipopt.hessian_approximation": "exact",
-    "ipopt.mu_strategy": "adaptive",
-    "print_time": False,
-}
+from predyn.predict.cache import active_cache
+from predyn.predict.solver import cached_solver, ipopt_options, nlp_solver
 
 
 @dataclass
@@ -58,7 +48,7 @@ class Problem:
     """min sum_k w_k J_k  s.t. constraints, over one transcription.
 
     objectives: list of (weight, Objective); constraints: list of Constraint objects.
-    options: extra CasADi/IPOPT options (merged over DEFAULT_IPOPT); `expand` (default True)
+    options: extra CasADi/IPOPT options (merged over predict.solver.IPOPT_DEFAULTS); `expand` (default True)
     turns the MX graph into SX before the solver is created (faster evaluation for small
     models, slower build for large ones). cache_dir: reuse a compiled solver of the same
     NLP from that directory (predyn.predict.cache; default: the enclosing
@@ -86,16 +76,14 @@ class Problem:
         self.lbg = np.concatenate([r.bounds()[0] for r in rows]) if rows else np.zeros(0)
         self.ubg = np.concatenate([r.bounds()[1] for r in rows]) if rows else np.zeros(0)
         self.n_variables, self.n_constraints = int(self.x.numel()), int(g.numel())
-        opts = dict(DEFAULT_IPOPT)
-        opts.update(options or {})
-        opts["expand"] = expand
+        opts = ipopt_options(options or {}, {"expand": expand})  # the shared defaults as they are
         nlp = {"x": self.x, "p": self.p, "f": w * j_phys / s, "g": g}
         self.progress(f"building NLP: {self.n_variables} variables, {self.n_constraints} constraints")
         cache = cache_dir if cache_dir is not None else active_cache()
         if cache is None:
-            self.solver, self.cache_info = ca.nlpsol("predyn", "ipopt", nlp, opts), None
+            self.solver, self.cache_info = nlp_solver("predyn", nlp, opts), None
         else:
-            self.solver, self.cache_info = cached_nlpsol(cache, "predyn", "ipopt", nlp, opts, self.progress)
+            self.solver, self.cache_info = cached_solver("predyn", nlp, opts, cache, self.progress)
         cg, cc = tr.constraint_grid, tr.quadrature_grid
         self.evaluate = ca.Function(
             "evaluate",

@@ -25,6 +25,7 @@ from predyn.predict.assembled import AssembledNLP, Layout
 from predyn.predict.carried import CarriedBox
 from predyn.predict.evaluation import Body, Parameters, independent_rows, point_jacobians
 from predyn.predict.catalogue import term_from_spec
+from predyn.predict.solver import ipopt_options, nlp_solver
 from predyn.predict.term_base import TermContext
 from predyn.predict.terms import glob_match
 from predyn.schemas import read_yaml, validate
@@ -285,8 +286,10 @@ def static_posture(setup, u, guess, lb, ub):
     g = ca.vertcat(*rows)
     w = 1.0 / np.maximum(ub - lb, 1e-3) ** 2  # distance in units of each joint's range
     f = ca.sumsqr(ca.sqrt(ca.DM(w)) * (q - ca.DM(guess)))
-    opts = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False, "ipopt.max_iter": 300, "ipopt.tol": 1e-8}
-    solver = ca.nlpsol("static_posture", "ipopt", {"x": q, "f": f, "g": g}, opts)
+    # the shared defaults with 300 iterations and IPOPT's own constr_viol_tol, Hessian and
+    # barrier strategy (this solve's settings before the shared defaults existed)
+    opts = ipopt_options(max_iter=300, constr_viol_tol=None, hessian_approximation=None, mu_strategy=None)
+    solver = nlp_solver("static_posture", {"x": q, "f": f, "g": g}, opts)
     res = solver(x0=np.clip(guess, lb, ub), lbx=lb, ubx=ub, lbg=np.concatenate(lo), ubg=np.concatenate(hi))
     if setup.nlp.progress:
         setup.nlp.progress(f"static posture at u = {u:g}: {solver.stats()['return_status']} ({solver.stats()['iter_count']} iterations)")

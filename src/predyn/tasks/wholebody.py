@@ -23,6 +23,7 @@ from predyn.predict.assembled import AssembledNLP, Layout, NodeGroup
 from predyn.predict.bspline import breakpoints_at
 from predyn.predict.dynamics_split import closed_form_available, inner_jacobian
 from predyn.predict.evaluation import Body, NodeData, Parameters, independent_rows, point_jacobians
+from predyn.predict.solver import ipopt_option_error
 from predyn.predict.catalogue import term_from_spec, term_schema
 from predyn.predict.term_base import TermContext
 from predyn.predict.terms import glob_match
@@ -155,23 +156,11 @@ def check_patterns(patterns, names, file, field, what, of=""):
 
 def _check_ipopt(opts, file, field):
     """IPOPT options of a task field, checked by constructing a one-variable solver (CasADi
-    rejects an unknown name or a value of the wrong type there)."""
-    if not opts:
-        return
-    x = ca.SX.sym("x")
-    base = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False}
-
-    def fails(o):
-        try:
-            ca.nlpsol("ipopt_option_check", "ipopt", {"x": x, "f": x * x}, {**base, **{f"ipopt.{k}": v for k, v in o.items()}})
-        except RuntimeError as err:
-            return str(err).strip().splitlines()[-1]
-        return None
-
-    if fails(opts) is None:
+    rejects an unknown name or a value of the wrong type there: predict.solver)."""
+    if not opts or ipopt_option_error(opts) is None:
         return
     for k, v in opts.items():
-        msg = fails({k: v})
+        msg = ipopt_option_error({k: v})
         if msg is not None:
             unknown = "No such IPOPT option" in msg
             raise InputError(file, f"{field}.{k}", "an IPOPT option name (see the IPOPT options reference)" if unknown
