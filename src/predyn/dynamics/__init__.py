@@ -6,15 +6,17 @@ Two formulations of the same Functions (same names, signatures and semantics):
     for the 55-DOF model, and a smaller Jacobian), plus `joint_axes` and `wrench_tau`.
 """
 
+from predyn.dynamics.protocol import DynamicsModel
 from predyn.dynamics.recursive import Dynamics, ExternalLoad
 from predyn.dynamics.spatial import SpatialDynamics
 
 FORMULATIONS = {"spatial": SpatialDynamics, "lagrangian": Dynamics}
 
 
-def make_dynamics(model, loads=(), gravity=None, formulation="spatial"):
+def make_dynamics(model, loads=(), gravity=None, formulation="spatial") -> DynamicsModel:
     """Dynamics Functions of `model` with one load layout in the chosen formulation
-    ("spatial": SpatialDynamics, default; "lagrangian": Dynamics)."""
+    ("spatial": SpatialDynamics, default; "lagrangian": Dynamics); both are a
+    DynamicsModel (predyn.dynamics.protocol)."""
     try:
         cls = FORMULATIONS[formulation]
     except KeyError:
@@ -22,4 +24,4 @@ def make_dynamics(model, loads=(), gravity=None, formulation="spatial"):
     return cls(model, loads=loads, gravity=gravity)
 
 
-__all__ = ["Dynamics", "ExternalLoad", "SpatialDynamics", "make_dynamics", "FORMULATIONS"]
+__all__ = ["Dynamics", "DynamicsModel", "ExternalLoad", "SpatialDynamics", "make_dynamics", "FORMULATIONS"]

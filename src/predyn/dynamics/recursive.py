@@ -150,6 +150,8 @@ class Dynamics(JointLoadsMixin):
     The load-free ID is `inverse_dynamics` with K = 0 (then it takes only q, qd, qdd).
     """
 
+    formulation = "lagrangian"
+
     def __init__(self, model, loads=(), gravity=None):
         self.model = model
         self.loads = tuple(loads)

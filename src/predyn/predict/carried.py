@@ -33,6 +33,8 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from predyn.dynamics.protocol import DynamicsModel
+
 
 def box_inertia(mass, size):
     """(3, 3) inertia (kg m^2) about the centre of a solid box, box frame; size (depth x,
@@ -85,7 +87,7 @@ class CarriedBox:
     handle_height: float = 0.0  # m, the handles above the box's centre
 
     @classmethod
-    def for_model(cls, model, dyn, mass, size, hand_r="hand_r", hand_l="hand_l", rotational=False, handle_height=0.0):
+    def for_model(cls, model, dyn: DynamicsModel, mass, size, hand_r="hand_r", hand_l="hand_l", rotational=False, handle_height=0.0):
         """The box held by the model's hand points, the hand axes from the neutral posture
         (palms medial: the right one to -z, the left one to +z; fingers down)."""
         frames = {"r": model.point(hand_r).frame, "l": model.point(hand_l).frame}

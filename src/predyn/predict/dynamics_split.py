@@ -13,8 +13,10 @@ from __future__ import annotations
 
 import casadi as ca
 
+from predyn.dynamics.protocol import DynamicsModel
 
-def _zero_gravity(dyn):
+
+def _zero_gravity(dyn: DynamicsModel) -> DynamicsModel:
     """The same dynamics with zero gravity (built once per dynamics object)."""
     zg = getattr(dyn, "_predyn_zero_gravity", None)
     if zg is None:

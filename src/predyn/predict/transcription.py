@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from predyn.dynamics.protocol import DynamicsModel
 from predyn.predict.bspline import ClampedBSpline
 
 
@@ -68,7 +69,7 @@ class LoadSpec:
 class Transcription:
     """Variables, parameters and grids of one predictive-dynamics problem.
 
-    dynamics: predyn.dynamics.Dynamics built with one ExternalLoad per LoadSpec, same order.
+    dynamics: a DynamicsModel (predyn.dynamics.protocol) built with one ExternalLoad per LoadSpec, same order.
     duration: float (fixed T, s) or None for free T with bounds `t_bounds` and guess `t_init`.
     between: constraint points strictly inside each knot interval; n_gauss: quadrature nodes
     per interval for integral objectives.
@@ -77,7 +78,7 @@ class Transcription:
     are the inverse dynamics of the joint profiles wherever they are evaluated.
     """
 
-    def __init__(self, dynamics, n_control, duration=None, t_bounds=(0.01, 10.0), t_init=1.0, between=3, n_gauss=4, loads=(),
+    def __init__(self, dynamics: DynamicsModel, n_control, duration=None, t_bounds=(0.01, 10.0), t_init=1.0, between=3, n_gauss=4, loads=(),
                  torque_variables=False):
         self.dynamics = dynamics
         self.model = dynamics.model
