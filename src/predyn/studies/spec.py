@@ -6,7 +6,8 @@ file, a case of it, and parameter values: `grid` (every combination, in the orde
 workflow/schemas/study_table.schema.yaml). Each combination is a case whose outputs go to
 the hive-style directory `results/studies/<study>/<p1>=<v1>/<p2>=<v2>/`.
 
-Parameter kinds (PARAMETERS; `register_parameter` adds more):
+Parameters: those of task kind "small" in the one registry of study parameters,
+predyn.studies.registry (PARAMETERS is that registry; `register_parameter` adds more). Kinds:
 
 - "nlp": changes only NLP parameter values (loads, torque limits): all cases share one
   problem shape, so one compiled solver (predyn.predict.cache) serves them all.
@@ -21,11 +22,10 @@ import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 from predyn.errors import InputError
-from predyn.schemas import load_schema
 from predyn.schemas.checks import check_bounds
+from predyn.studies.registry import REGISTRY, StudyParameter, check_value, parameters, register
 
 __all__ = [
     "PARAMETERS",
@@ -42,80 +42,11 @@ _VALUE_TEXT = re.compile(r"^[A-Za-z0-9_.+-]+$")
 STUDY_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
 
 
-@dataclass(frozen=True)
-class Parameter:
-    """A study parameter. overrides(value, options) -> dict merged over the case by
-    build_case; nlp(value, setup, options) -> {NLP parameter name: value} given to solve
-    (options: the study's `options` mapping)."""
-
-    name: str
-    kind: str  # "nlp" | "structural"
-    unit: str
-    doc: str
-    overrides: Callable = field(default=lambda value, options: {})
-    nlp: Callable = field(default=lambda value, setup, options: {})
-    dtype: str = "number"  # "number", "integer" or "string" (values in paths and tables)
-    # JSON schema every value passes: the schema of the task field the parameter sets
-    schema: dict | None = None
-    field: str = ""  # that task field, for messages
-
-
-def _load_name(setup, options):
-    names = [ld.name for ld in setup.transcription.loads]
-    want = options.get("load")
-    where = f"{setup.spec.path} (study options.load)"
-    if want is None:
-        if len(names) != 1:
-            raise InputError(where, "loads", f"exactly one load, or the study's options.load naming one of {names}")
-        return names[0]
-    if want not in names:
-        raise InputError(where, "loads", f"a load named one of {names}", want)
-    return want
-
-
-def _load_nlp(value, setup, options):
-    # straight down: -Y in the global frame (X forward, Y up)
-    return {f"load:{_load_name(setup, options)}": [0.0, -float(value), 0.0]}
-
-
-def _torque_nlp(value, setup, options):
-    n = setup.model.ndof
-    return {"torque_lower": [-float(value)] * n, "torque_upper": [float(value)] * n}
-
-
-PARAMETERS: dict[str, Parameter] = {}
-
-
-def register_parameter(p: Parameter):
-    """Add (or replace) a study parameter kind."""
-    if p.kind not in ("nlp", "structural"):
-        raise ValueError(f"parameter {p.name}: kind must be 'nlp' or 'structural', got {p.kind!r}")
-    PARAMETERS[p.name] = p
-    return p
-
-
-register_parameter(Parameter(
-    "load_N", "nlp", "N",
-    "magnitude of the task's external load, straight down (-Y): NLP parameter load:<name> = (0, -v, 0) N; "
-    "the load is the task's only one or the study's options.load",
-    nlp=_load_nlp,
-    schema={"type": "number", "minimum": 0}, field="the load's magnitude (N, downward)",
-))
-register_parameter(Parameter(
-    "torque_limit_Nm", "nlp", "N m",
-    "symmetric joint torque limit on every DOF: NLP parameters torque_lower = -v, torque_upper = v "
-    "(the case's torque_limits is set to v as well, so terms normalised by it agree)",
-    overrides=lambda value, options: {"torque_limits": float(value)},
-    nlp=_torque_nlp,
-    schema={"type": "number", "exclusiveMinimum": 0}, field="torque_limits (a symmetric limit, N m)",
-))
-register_parameter(Parameter(
-    "control_points", "structural", "",
-    "B-spline control points per DOF (transcription.control_points)",
-    overrides=lambda value, options: {"transcription": {"control_points": int(value)}},
-    dtype="integer",
-    schema=load_schema("task")["$defs"]["transcription"]["properties"]["control_points"], field="transcription.control_points",
-))
+# the one registry of study parameters (predyn.studies.registry); the small engine's
+# studies (task kind "small") may vary those registered for it
+PARAMETERS = REGISTRY
+Parameter = StudyParameter
+register_parameter = register
 
 
 def format_value(v):
@@ -142,7 +73,7 @@ class StudyCase:
         """Everything the case's job needs (a plain dict: Snakemake params)."""
         overrides = {}
         for name, v in self.values.items():
-            for k, ov in PARAMETERS[name].overrides(v, study.options).items():
+            for k, ov in PARAMETERS[name].overrides(v, {"options": study.options}).items():
                 if isinstance(ov, dict) and isinstance(overrides.get(k), dict):
                     overrides[k] = {**overrides[k], **ov}
                 else:
@@ -187,7 +118,7 @@ def nlp_parameters(values, setup, options=None):
     """{NLP parameter: value} of a case (values: parameter -> value; options: the study's)."""
     out = {}
     for name, v in values.items():
-        out.update(PARAMETERS[name].nlp(v, setup, options or {}))
+        out.update(PARAMETERS[name].apply(setup, v, {"options": options or {}}))
     return out
 
 
@@ -260,17 +191,6 @@ class _Text(str):
         return str(self)
 
 
-def _check_schema(par, v, field, source):
-    """A study value against the schema of the task field its parameter sets."""
-    if par.schema is None:
-        return
-    import jsonschema
-
-    err = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(par.schema).iter_errors(v))
-    if err is not None:
-        raise InputError(source, field, f"a value of the task field it sets ({par.field}: {err.message})", v)
-
-
 def _study(entry, k, root, source, check_tasks=True, table_schema=None):
     where = f"studies.run.{k}"
     name = entry["name"]
@@ -298,10 +218,11 @@ def _study(entry, k, root, source, check_tasks=True, table_schema=None):
         vsource, vwhere = table, "header"
     if not names:
         raise InputError(vsource, vwhere, "at least one parameter")
+    known = parameters("small")
     for n in names:
-        if n not in PARAMETERS:
+        if n not in known:
             field = f"{vwhere}.{n}" if table is None else f"header (line {lines[0]}), column {n}"
-            raise InputError(vsource, field, f"a known study parameter ({', '.join(sorted(PARAMETERS))})", n)
+            raise InputError(vsource, field, f"a known study parameter ({', '.join(sorted(known))})", n)
     if table is not None and table_schema is not None:
         _validate_rows(table, rows, lines, table_schema)
     cases, seen = [], {}
@@ -313,7 +234,7 @@ def _study(entry, k, root, source, check_tasks=True, table_schema=None):
                 raise InputError(vsource, field, "an integer", row[n])
             if PARAMETERS[n].dtype == "integer":
                 row[n] = int(row[n])
-            _check_schema(PARAMETERS[n], row[n], field, vsource)
+            check_value(PARAMETERS[n], row[n], vsource, field)
         path = "/".join(f"{n}={format_value(row[n])}" for n in names)
         check_bounds(row, vsource, vwhere if table is None else line_field(lines, i))
         if path in seen:

@@ -35,6 +35,7 @@ import numpy as np
 import pandas as pd
 
 from predyn.errors import InputError
+from predyn.studies import registry, runner
 
 EFFORT, STABILITY = "effort", "stability"
 #: w1 = 1, 0.9, ..., 0: solved from the effort-only end (measured: w1 = 0, stability only, from
@@ -142,35 +143,27 @@ def pareto_front(task, case="box_9kg", w1_values=DEFAULT_W1, root=".", progress=
     metadata dict: the shared normalisation, monotonicity, number of non-dominated
     points, build time).
     """
-    from predyn.tasks.named import named_trajectory
-
     say = progress or (lambda m: None)
     build, solve, costs, scales = _solver_defaults(build, solve, costs, scales)
     w1s = _check_w1(w1_values, getattr(task, "path", task))
     setup = build(task, case, root, progress)
-    state = {"shared": None}
-    optima = {}  # w1 -> x of a successful point
+    # the normalisation of every point: the first point's feasible solution (the same
+    # reference solve_stages normalised that point by); the optima by w1
+    cont = runner.Continuation(scales)
+    weight = registry.REGISTRY["w1"]
 
     def point(k, w1, start_w1):
-        weights = {f"cost_weight:{EFFORT}": w1, f"cost_weight:{STABILITY}": 1.0 - w1}
-        params = {**weights, **(state["shared"] or {})}
-        start = None if np.isnan(start_w1) else named_trajectory(setup, optima[start_w1])
-        t0 = time.perf_counter()
-        stages = dict(solve(setup, params, progress, start))
-        wall = time.perf_counter() - t0
+        start = None if np.isnan(start_w1) else cont.start(start_w1)
+        stages, wall, params = runner.solve_point(cont, setup, weight.apply(setup, w1), solve, progress, start)
         feas, opt = stages["feasible"], stages["optimal"]
-        if state["shared"] is None and feas["success"]:
-            # the normalisation of every point: the first point's feasible solution (the
-            # same reference solve_stages normalised this point by)
-            state["shared"] = {k2: float(v) for k2, v in scales(setup, feas["x"], params).items()}
         ok = bool(opt["success"])
         vals = costs(setup, opt["x"], params) if ok else {}
         e, s = float(vals.get(EFFORT, np.nan)), float(vals.get(STABILITY, np.nan))
-        sc = state["shared"] or {}
+        sc = cont.shared or {}
         say(f"pareto w1 = {w1:g}: {opt['status']}, effort {e:.6g} s, stability {s:.6g} m^2 s, "
             f"{int(opt['iterations'])} iterations, {wall:.1f} s wall")
         if ok:
-            optima[w1] = opt["x"]
+            cont.keep(setup, w1, opt["x"])
         return {"w1": w1, "w2": 1.0 - w1, EFFORT: e, STABILITY: s,
                 "effort_normalised": e / sc.get(f"cost_scale:{EFFORT}", np.nan),
                 "stability_normalised": s / sc.get(f"cost_scale:{STABILITY}", np.nan),
@@ -191,10 +184,10 @@ def pareto_front(task, case="box_9kg", w1_values=DEFAULT_W1, root=".", progress=
     if retry:
         n = len(rows)
         for i, r in enumerate(list(rows)):
-            if r["success"] or not optima:
+            if r["success"] or not cont.optima:
                 continue
             tried = r["start_from_w1"]
-            cands = sorted((w for w in optima if w != tried), key=lambda w: (abs(w - r["w1"]), w))
+            cands = sorted((w for w in cont.optima if w != tried), key=lambda w: (abs(w - r["w1"]), w))
             other = [w for w in cands if not np.isnan(tried) and (w - r["w1"]) * (tried - r["w1"]) < 0]
             pick = (other or cands or [None])[0]
             if pick is None:
@@ -207,7 +200,7 @@ def pareto_front(task, case="box_9kg", w1_values=DEFAULT_W1, root=".", progress=
     dom = dominated([(r[EFFORT], r[STABILITY]) if r["success"] else None for r in df.to_dict("records")])
     df["dominated"] = pd.array(dom, dtype="boolean")
     mono = monotonicity(df.w1, df[EFFORT].where(df.success), df[STABILITY].where(df.success))
-    shared = state["shared"]
+    shared = cont.shared
     meta = {"task": getattr(setup.task, "name", str(task)), "case": case, "normalisation": shared or {},
             "normalisation_from": f"feasible solution of the first point (w1 = {w1s[0]:g})",
             "n_points": len(df), "n_success": int(df.success.sum()), "n_nondominated": int((df.dominated == False).sum()),  # noqa: E712
@@ -219,11 +212,9 @@ def pareto_front(task, case="box_9kg", w1_values=DEFAULT_W1, root=".", progress=
 
 def write_pareto(path, df, meta, metadata=None):
     """results/studies/_aggregate/lifting_pareto/pareto.parquet (PARETO_UNITS)."""
-    from predyn.io.tables import write_table
-
     df = df.copy()
     df["dominated"] = df["dominated"].astype("boolean")
-    return write_table(path, df, {c: PARETO_UNITS.get(c, "") for c in df.columns}, {"study": "lifting_pareto", **meta, **(metadata or {})})
+    return runner.write_rows(path, df, PARETO_UNITS, {"study": "lifting_pareto", **meta, **(metadata or {})})
 
 
 def pareto_figure(df, meta=None):
@@ -310,19 +301,14 @@ def torque_binding(setup, x, p):
 
 def strength_term_spec(percentile, surfaces=STRENGTH_SURFACES, **extra):
     """The `strength_limits` path term of a lifting case at a strength percentile."""
-    return {"type": "strength_limits", "mode": "path", "surfaces": str(surfaces), "percentile": float(percentile), **extra}
+    return registry.strength_term_spec(percentile, surfaces, **extra)
 
 
 def strength_overrides(task, case, percentile, surfaces=STRENGTH_SURFACES, mass_kg=None):
     """Case overrides for build_lifting_case: the case's terms plus the strength term (and
-    the box mass, kg, when given)."""
-    terms = [dict(t) for t in task.case(case)["terms"] if t.get("type") != "strength_limits"]
-    over = {"terms": terms + [strength_term_spec(percentile, surfaces)]}
-    if mass_kg is not None:
-        if not float(mass_kg) > 0:
-            raise InputError(task.path, "box.mass_kg", "a box mass > 0 kg", mass_kg)
-        over["box"] = {"mass_kg": float(mass_kg)}
-    return over
+    the box mass, kg, when given): the registry's `percentile` and `box_mass_kg`."""
+    values = {"percentile": percentile} if mass_kg is None else {"percentile": percentile, "box_mass_kg": mass_kg}
+    return runner.point_overrides(values, {"task": task, "case": case, "surfaces": surfaces})
 
 
 def lift_measures(setup, ev):
@@ -399,7 +385,6 @@ def mass_strength_study(task, masses, percentiles, case="box_9kg", root=".", sur
     Returns (DataFrame, metadata dict).
     """
     from predyn.tasks.lifting import load_lifting_task
-    from predyn.tasks.named import named_trajectory
 
     say = progress or (lambda m: None)
     build, solve, _, scales = _solver_defaults(build, solve, None, scales)
@@ -409,28 +394,25 @@ def mass_strength_study(task, masses, percentiles, case="box_9kg", root=".", sur
     pcts = [float(p) for p in percentiles]
     if not masses or not pcts:
         raise InputError(task.path, "masses, percentiles", "at least one box mass and one percentile", (masses, pcts))
-    shared, rows = None, []
+    cont, rows = runner.Continuation(scales), []
     for pct in pcts:
         start, start_kg = None, float("nan")
         for m in masses:
             t0 = time.perf_counter()
             setup = build(task, case, root, progress, strength_overrides(task, case, pct, surfaces, m))
-            stages = dict(solve(setup, dict(shared or {}), progress, start))
-            feas = stages["feasible"]
-            if shared is None and feas["success"]:
-                shared = {k: float(v) for k, v in scales(setup, feas["x"], {}).items()}
+            stages, _, _ = runner.solve_point(cont, setup, {}, solve, progress, start)
             row, x = _point_row(setup, stages, evaluate, measures)
             rows.append({"box_mass_kg": m, "percentile": pct, **row, "build_s": float(getattr(setup, "build_s", np.nan)),
                          "wall_s": time.perf_counter() - t0, "start_from_kg": start_kg})
             say(f"mass {m:g} kg, percentile {pct:g}: {row['status']} ({row['solver_status']})"
                 + (f", binding {row['binding']}" if row["binding"] else ""))
             if x is not None:
-                start, start_kg = named_trajectory(setup, x), m
+                start, start_kg = cont.keep(setup, (pct, m), x), m
     df = pd.DataFrame(rows)
     cols = ["box_mass_kg", "percentile", "status", "success", "binding_joint", "binding_direction", "binding", "binding_torque_row"]
     df = df[cols + [c for c in df.columns if c not in cols]]
     meta = {"study": "lifting_mass_strength", "task": task.name, "case": case, "surfaces": str(surfaces),
-            "normalisation": shared or {}, "n_cannot_lift": int((df.status == CANNOT_LIFT).sum()),
+            "normalisation": cont.shared or {}, "n_cannot_lift": int((df.status == CANNOT_LIFT).sum()),
             "cannot_lift": [f"{r.box_mass_kg:g} kg at P{r.percentile:g}: {r.binding_joint or r.binding}"
                             + (f" ({r.binding_direction})" if r.binding_direction else "")
                             for r in df[df.status == CANNOT_LIFT].itertuples()]}
@@ -438,9 +420,7 @@ def mass_strength_study(task, masses, percentiles, case="box_9kg", root=".", sur
 
 
 def write_mass_strength(path, df, meta, metadata=None):
-    from predyn.io.tables import write_table
-
-    return write_table(path, df, {c: MASS_STRENGTH_UNITS.get(c, "") for c in df.columns}, {**meta, **(metadata or {})})
+    return runner.write_rows(path, df, MASS_STRENGTH_UNITS, {**meta, **(metadata or {})})
 
 
 def mass_strength_figure(df):
@@ -494,7 +474,12 @@ class LiftPredictor:
         self.term = next((t for t in setup.terms if t.kind == "strength_limits"), None)
         if self.term is None:
             raise InputError(setup.task.path, f"cases.{setup.name}.terms", "a strength_limits term for the fatigue loop")
-        self.shared, self.start, self.calls = None, None, []
+        self.cont, self.start, self.calls = runner.Continuation(self.scales), None, []
+
+    @property
+    def shared(self):
+        """The one normalisation (from the first lift's feasible solution), None before."""
+        return self.cont.shared
 
     @property
     def regions(self):
@@ -502,16 +487,12 @@ class LiftPredictor:
 
     def __call__(self, capacity):
         from predyn.fatigue.repeated import LiftOutcome
-        from predyn.predict.strength_terms import capacity_parameter
-        from predyn.tasks.named import named_trajectory
 
         setup = self.setup
-        params = {capacity_parameter(r): float(np.clip(capacity[r], 0.0, 1.0)) for r in self.regions}
-        params.update(self.shared or {})
-        t0 = time.perf_counter()
-        stages = dict(self.solve(setup, params, self.progress, self.start))
+        capacities = registry.REGISTRY["strength_capacity"].apply(setup, capacity, {"regions": self.regions})
+        stages, wall, params = runner.solve_point(self.cont, setup, capacities, self.solve, self.progress, self.start)
         feas, opt = stages["feasible"], stages["optimal"]
-        self.calls.append({"capacity": dict(capacity), "wall_s": time.perf_counter() - t0,
+        self.calls.append({"capacity": dict(capacity), "wall_s": wall,
                            "solve_s": float(feas["solve_s"]) + float(opt["solve_s"]), "status": str(opt["status"]),
                            "feasible_status": str(feas["status"]), "warm": self.start is not None})
         if not feas["success"]:
@@ -521,8 +502,6 @@ class LiftPredictor:
             if not binding_joint(label) and trow:
                 label = f"{label} (torque row nearest to binding: {trow}, {tviol:.3g} N m)"
             return LiftOutcome(False, f"cannot lift: {feas['status']}", binding=label)
-        if self.shared is None:
-            self.shared = {k: float(v) for k, v in self.scales(setup, feas["x"], params).items()}
         use = opt if opt["success"] else feas
         ev = self.evaluate(setup, use["x"], use["p"])
         m = self.measures(setup, ev)
@@ -531,7 +510,7 @@ class LiftPredictor:
         # model takes target loads in [0, 1]
         self.calls[-1]["max_raw_intensity"] = float(max(np.max(v) for v in tl.values()))
         tl = {r: np.clip(v, 0.0, 1.0) for r, v in tl.items()}
-        self.start = named_trajectory(setup, use["x"])
+        self.start = self.cont.keep(setup, "previous lift", use["x"])
         status = str(opt["status"]) if opt["success"] else f"feasible only (optimal: {opt['status']})"
         return LiftOutcome(True, status, np.asarray(ev["t"], float), tl, m["hip_flexion_deg"], m["knee_flexion_deg"],
                            m["peak_tau_lumbar_Nm"])

@@ -23,52 +23,33 @@ import numpy as np
 import pandas as pd
 
 from predyn.errors import InputError
-from predyn.tasks.wholebody import LB_TO_KG
+from predyn.studies import runner
+from predyn.studies.registry import check_value, lookup, parameters, percentile_body
 
-PARAMETERS = {"backpack_lb": "lb", "knee_flexion_max_deg": "deg", "body_percentile": "%"}
+__all__ = ["PARAMETERS", "WARM_STARTS", "aggregate", "apply_parameter", "check_studies", "outcome_row", "percentile_body",
+           "point_overrides", "previous_point", "run_point", "start_input", "study_points"]
+
+# the whole-body parameters of the one registry (predyn.studies.registry): name -> unit
+PARAMETERS = {n: p.unit for n, p in parameters("wholebody").items()}
+WARM_STARTS = runner.WARM_STARTS
 
 
-def percentile_body(path, sex, percentile):
-    """{stature_m, mass_kg, sex, source} of a percentile in an anthropometry table file:
-    `source`, and per sex {percentile: {stature_m, mass_kg}}."""
-    from predyn.schemas import read_yaml
-
-    data = read_yaml(path)
-    table = data.get(sex) if isinstance(data, dict) else None
-    if not isinstance(table, dict):
-        raise InputError(path, sex, "a table of percentiles for this sex", None)
-    row = table.get(percentile, table.get(int(percentile)) if float(percentile).is_integer() else None)
-    if not isinstance(row, dict) or not {"stature_m", "mass_kg"} <= set(row):
-        raise InputError(path, f"{sex}.{percentile:g}", f"stature_m and mass_kg of a percentile among {sorted(table)}", row)
-    return {"stature_m": float(row["stature_m"]), "mass_kg": float(row["mass_kg"]), "sex": sex,
-            "source": f"{data.get('source', path)}: {sex}, {percentile:g}th percentile"}
+def _ctx(study, where="config"):
+    return {"study": study, "options": study.get("options", {}), "source": where}
 
 
 def point_overrides(study, value):
     """Case overrides of a study point's build (a body percentile: the case's `body`)."""
-    if study["parameter"] != "body_percentile":
-        return {}
-    if "anthropometry" not in study:
-        raise InputError("config", f"wholebody_studies.{study['name']}.anthropometry", "an anthropometry table file for body_percentile")
-    return {"body": percentile_body(study["anthropometry"], study.get("sex", "male"), value)}
-
-
-WARM_STARTS = ("guess", "previous")
+    return runner.point_overrides({study["parameter"]: value}, _ctx(study))
 
 
 def study_points(study, where="config"):
     """[(directory name 'parameter=value', value)] of a study entry, in its listed order."""
-    par = study["parameter"]
-    if par not in PARAMETERS:
-        raise InputError(where, f"wholebody_studies.{study['name']}.parameter", f"one of {sorted(PARAMETERS)}", par)
-    ws = study.get("warm_start", "guess")
-    if ws not in WARM_STARTS:
-        raise InputError(where, f"wholebody_studies.{study['name']}.warm_start", f"one of {list(WARM_STARTS)}", ws)
-    points = [(f"{par}={v:g}", float(v)) for v in study["values"]]
-    dirs = [d for d, _ in points]
-    if len(set(dirs)) != len(dirs):
-        raise InputError(where, f"wholebody_studies.{study['name']}.values", "distinct values", study["values"])
-    return points
+    field = f"wholebody_studies.{study['name']}"
+    par = lookup(study["parameter"], "wholebody", where, f"{field}.parameter").name
+    runner.check_warm_start(study.get("warm_start", "guess"), where, f"{field}.warm_start")
+    points = runner.grid_points({par: [float(v) for v in study["values"]]}, lambda v: f"{v:g}", where, f"{field}.values")
+    return [(p.path, p.values[par]) for p in points]
 
 
 def _value_schemas(task, mfile, model):
@@ -86,7 +67,8 @@ def _value_schemas(task, mfile, model):
         lo = max(float(np.rad2deg(j.lower)) for j in knees)
         out["knee_flexion_max_deg"] = (f"{mfile}: the upper limit of knee_flexion_r/l (deg), above their lower limit",
                                        {"type": "number", "exclusiveMinimum": lo})
-    out["body_percentile"] = ("the case's body, a percentile (%)", {"type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 100})
+    body = parameters("wholebody")["body_percentile"]
+    out["body_percentile"] = (body.field, body.schema)
     return out
 
 
@@ -97,8 +79,6 @@ def check_studies(studies, where="config"):
     and every value against the schema of the task field it sets (backpack_lb: a load's
     mass_lb >= 0; knee_flexion_max_deg: above the knee's lower limit; body_percentile: in
     (0, 100) and a row of the anthropometry table)."""
-    import jsonschema
-
     from predyn.tasks.wholebody import model_for_checks, load_wholebody_task
 
     out = {}
@@ -116,9 +96,7 @@ def check_studies(studies, where="config"):
             raise InputError(where, f"{field}.parameter", f"a parameter the task {study['task']} has a field for", par)
         target, schema = schemas[par]
         for i, v in enumerate(study["values"]):
-            err = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(schema).iter_errors(v))
-            if err is not None:
-                raise InputError(where, f"{field}.values.{i}", f"a value of the field it sets ({target}: {err.message})", v)
+            check_value(parameters("wholebody")[par], v, where, f"{field}.values.{i}", schema, target, "a value of the field it sets")
             if par == "body_percentile":
                 if "anthropometry" not in study:
                     raise InputError(where, f"{field}.anthropometry", "an anthropometry table file for body_percentile")
@@ -132,9 +110,7 @@ def check_studies(studies, where="config"):
 
 def previous_point(study, point):
     """The point a `warm_start: previous` study starts `point` from (None: the guess)."""
-    dirs = [d for d, _ in study_points(study)]
-    k = dirs.index(point)
-    return dirs[k - 1] if study.get("warm_start", "guess") == "previous" and k > 0 else None
+    return runner.previous_point([d for d, _ in study_points(study)], point, study.get("warm_start", "guess"))
 
 
 def start_input(study, point, root="results/studies"):
@@ -144,25 +120,12 @@ def start_input(study, point, root="results/studies"):
     return {} if prev is None else {"start": f"{root}/{study['name']}/{prev}/solution_x.parquet"}
 
 
-def apply_parameter(setup, parameter, value):
-    """NLP parameter values (dict) for the solve, after changing bounds in place."""
-    if parameter == "backpack_lb":
-        if "backpack" not in setup.body.load_names:
-            raise InputError(setup.task.path, "loads", "a load named backpack for the backpack_lb parameter")
-        return {"load:backpack": [0.0, -value * LB_TO_KG * setup.body.gravity, 0.0]}
-    if parameter == "body_percentile":
-        return {}  # the build's body (point_overrides)
-    if parameter == "knee_flexion_max_deg":
-        names = list(setup.layout.dof_names)
-        na = setup.layout.n_active
-        for side in ("r", "l"):
-            i = names.index(f"knee_flexion_{side}")
-            idx = np.arange(i, na * setup.layout.n_control, na)
-            setup.nlp.ubx[idx] = np.minimum(setup.nlp.ubx[idx], np.deg2rad(value))
-            if np.any(setup.nlp.ubx[idx] < setup.nlp.lbx[idx]):
-                raise InputError(setup.task.path, "knee_flexion_max_deg", "above the knee's lower limit", value)
-        return {}
-    raise KeyError(parameter)
+def apply_parameter(setup, parameter, value, study=None):
+    """NLP parameter values (dict) for the solve, after changing bounds in place (the
+    registry's parameter)."""
+    if parameter not in PARAMETERS:
+        raise KeyError(parameter)
+    return runner.point_nlp(setup, {parameter: value}, _ctx(study or {}), "wholebody")
 
 
 def trunk_flexion_deg(setup, q):
@@ -241,7 +204,7 @@ def run_point(study, point, out, data_dir=None, progress=None, start=None):
     task = load_wholebody_task(study["task"])
     setup = build_wholebody_case(task, study["case"], root=".", progress=progress, data_dir=data_dir,
                                  overrides=point_overrides(study, value))
-    params = apply_parameter(setup, study["parameter"], value)
+    params = apply_parameter(setup, study["parameter"], value, study)
     named, warm = None, "the task's initial guess"
     if start is not None:
         named, ok = read_named(start)
