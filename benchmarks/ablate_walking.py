@@ -120,6 +120,15 @@ VARIANTS = {
     # to the effort (Dorn et al. 2015's criteria include it), two weights
     **{f"head_stability_{w:g}": _with({"type": "point_acceleration", "mode": "cost", "weight": float(w),
                                        "points": ["head_front_r", "head_front_l", "head_back_r", "head_back_l"]}) for w in (1, 10)},
+    # the effort normalised by the strength surfaces (angle- and velocity-dependent, the
+    # Anderson 2007 fits of rule fit_strength at the 50th percentile) where the hip, knee
+    # and ankle flexion have one, by the constant limits elsewhere; needs
+    # results/strength/fits.parquet (tools/run.sh results/strength/fits.parquet)
+    "strength_effort": lambda d: {**d, "terms": [
+        {"type": "strength_effort", "mode": "cost", "surfaces": "results/strength/fits.parquet", "percentile": 50}
+        if t["type"] == "joint_torques" and t.get("mode") == "cost" else t for t in d["terms"]]},
+    # the two that each helped, together: head stability (weight 1) at 12 control points
+    "head_stability_1_cp12": lambda d: _cp(12)(VARIANTS["head_stability_1"](d)),
     # the book's mechanical energy (eq. 5.8, |tau qd| of the active torques) and joint
     # accelerations (smoothness) next to the effort, two weights each
     **{f"mechanical_energy_{w:g}": _with({"type": "mechanical_energy", "mode": "cost", "weight": float(w)}) for w in (1, 10)},

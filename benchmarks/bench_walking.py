@@ -80,6 +80,13 @@ VARIANTS = {
     # SPRAL (in CasADi's IPOPT here) instead of MUMPS: IPOPT's time outside the function
     # evaluations is most of the solve (optimal stage: 9.9 of 16.9 s)
     "spral": {"ipopt": {"linear_solver": "spral"}},
+    # MUMPS orderings not tried before (0 AMD, 4 PORD, 6 QAMD) and MUMPS without its scaling
+    # or its permutation (both recomputed at each factorization)
+    "mumps_amd": {"ipopt": {"mumps_pivot_order": 0}},
+    "mumps_pord": {"ipopt": {"mumps_pivot_order": 4}},
+    "mumps_qamd": {"ipopt": {"mumps_pivot_order": 6}},
+    "mumps_noscale": {"ipopt": {"mumps_scaling": 0}},
+    "mumps_noperm": {"ipopt": {"mumps_permuting_scaling": 0}},
 }
 
 

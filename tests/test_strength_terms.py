@@ -277,3 +277,79 @@ def test_intensity_is_torque_over_fresh_strength(setup, tmp_path):
     cap = {f"strength_capacity:{r}": float(got[r][0]) * 0.999 for r in got}
     g, *_ = evaluate(term, body, params, np.r_[qa, qda, qdda], cap)
     assert (g < 0).sum() == 3  # one binding row per region
+
+
+# -- strength_effort: the effort normalised by the surfaces ----------------------------------
+def build_effort(setup, tmp_path, limits=None, spec_extra=None):
+    model, dyn, active = setup
+    fits_path = tmp_path / "results/strength/fits.parquet"
+    fits_path.parent.mkdir(parents=True, exist_ok=True)
+    fits_frame().to_parquet(fits_path)
+    params = Parameters()
+    body = Body(model, dyn, active, model.neutral, params)
+    act = [model.dof_names[i] for i in body.actuated]
+    lim = np.linspace(50.0, 250.0, len(act)) if limits is None else limits
+    ctx = TermContext(model, body, params, {"root": str(tmp_path)}, "config/tasks/walking.yaml", act, lim)
+    spec = {"type": "strength_effort", "mode": "cost", "surfaces": "results/strength/fits.parquet", "percentile": 30,
+            **(spec_extra or {})}
+    return term_from_spec(spec, ctx), body, params, act, lim
+
+
+def effort_integrand(term, body, params, y_num, values=None):
+    """sum ((value / normaliser)^2) at a numeric node, and the per-DOF ratios."""
+    na = len(body.active)
+    y = ca.SX.sym("y", 3 * na)
+    p = ca.SX.sym("p", params.size)
+    r = term.value([NodeData(body, y, p)]) / term.normaliser()
+    ratios = np.asarray(ca.Function("r", [y, p], [r])(y_num, params.pack(values))).ravel()
+    return ratios
+
+
+def test_strength_effort_is_torque_over_strength(setup, tmp_path):
+    term, body, params, act, lim = build_effort(setup, tmp_path)
+    qa, qda, qdda = state(setup)
+    q, qd, tau = full_state(setup, qa, qda, qdda)
+    ratios = effort_integrand(term, body, params, np.concatenate([qa, qda, qdda]))
+    model = setup[0]
+    for k, name in enumerate(act):
+        i = model.dof_names.index(name)
+        if name in JOINT_OF:
+            joint = JOINT_OF[name]
+            # the torque's own surface, blended over the switch's 1 N m (anatomical sign +1)
+            w = 0.5 * (1.0 + np.tanh(tau[i] / 1.0))
+            S = w * strength_oracle(joint, "flexion", q[i], qd[i], 30) + (1 - w) * strength_oracle(joint, "extension", q[i], qd[i], 30)
+            assert ratios[k] == pytest.approx(tau[i] / S, rel=1e-9), name
+        else:
+            assert ratios[k] == pytest.approx(tau[i] / lim[k], rel=1e-9), name
+
+
+def test_strength_effort_capacity_and_switch(setup, tmp_path):
+    """Halving a region's capacity doubles that region's ratios only; at tau = 0 the
+    strength is the mean of the two surfaces (the smooth switch's midpoint)."""
+    term, body, params, act, lim = build_effort(setup, tmp_path)
+    qa, qda, qdda = state(setup)
+    y = np.concatenate([qa, qda, qdda])
+    base = effort_integrand(term, body, params, y)
+    half = effort_integrand(term, body, params, y, {"strength_capacity:knee": 0.5})
+    for k, name in enumerate(act):
+        factor = 2.0 if name.startswith("knee_flexion") else 1.0
+        assert half[k] == pytest.approx(factor * base[k], rel=1e-9), name
+    model = setup[0]
+    d = next(x for x in term.dofs if x.dof == "knee_flexion_l")
+    q0, qd0 = 40 * DEG, 0.5
+    S0 = float(term.strength(d, q0, qd0, 0.0))
+    mean = 0.5 * (strength_oracle("knee", "flexion", q0, qd0, 30) + strength_oracle("knee", "extension", q0, qd0, 30))
+    assert S0 == pytest.approx(mean, rel=1e-9)
+    assert model.dof_names.index("knee_flexion_l") == d.index
+
+
+def test_strength_effort_needs_torque_limits(setup, tmp_path):
+    model, dyn, active = setup
+    (tmp_path / "results/strength").mkdir(parents=True)
+    fits_frame().to_parquet(tmp_path / "results/strength/fits.parquet")
+    params = Parameters()
+    body = Body(model, dyn, active, model.neutral, params)
+    ctx = TermContext(model, body, params, {"root": str(tmp_path)}, "config/tasks/walking.yaml",
+                      [model.dof_names[i] for i in body.actuated])
+    with pytest.raises(InputError, match="torque_limits_Nm"):
+        term_from_spec({"type": "strength_effort", "mode": "cost", "surfaces": "results/strength/fits.parquet"}, ctx)

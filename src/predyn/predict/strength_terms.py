@@ -1,5 +1,6 @@
 """Strength surfaces as torque-limit constraints (FORMULATION sec. 6 and 11, book 6.4-6.6,
-"pre-processing" use of the surface): the term `strength_limits`.
+"pre-processing" use of the surface): the term `strength_limits`; and as the normaliser
+of the dynamic effort: the term `strength_effort` (its class docstring).
 
 For each actuated DOF with a strength surface, at every path node,
 
@@ -162,6 +163,63 @@ class DofStrength:
         return sf * capacity - t, t + se * capacity
 
 
+def dof_strengths(spec, ctx):
+    """The DofStrength of each actuated DOF with a surface that a term entry selects (see
+    the module docstring: surfaces, percentile, source, sex, age_group, dofs, regions,
+    angle_offset_deg), and the capacity parameter of each region added to ctx.params.
+    Returns (dofs, percentile, fits path)."""
+    where = ctx.path
+    if "surfaces" not in spec:
+        raise InputError(where, "surfaces", "the path of the strength stage's fits table (results/strength/fits.parquet)")
+    root = Path((ctx.task or {}).get("root", ".")) if isinstance(ctx.task, dict) else Path(".")
+    fits_path = Path(spec["surfaces"])
+    if not fits_path.is_absolute():
+        fits_path = root / fits_path
+    fits = read_fits(fits_path, where)
+    pct = float(spec.get("percentile", 50))
+    if not 0 < pct < 100:
+        raise InputError(where, "percentile", "a percentile in (0, 100)", spec.get("percentile"))
+    select = {"source": spec.get("source", "anderson2007"), "sex": spec.get("sex", "male"),
+              "age_group": str(spec.get("age_group", "18-25"))}
+    regions = dict(JOINT_REGIONS)
+    regions.update(spec.get("regions", {}) or {})
+    offsets = {k: float(v) * np.pi / 180.0 for k, v in (spec.get("angle_offset_deg", {}) or {}).items()}
+    for k in offsets:
+        if k not in JOINT_REGIONS:
+            raise InputError(where, f"angle_offset_deg.{k}", f"a strength joint, one of {sorted(JOINT_REGIONS)}", k)
+    model = ctx.model
+    names = [j.name for j in model.joints]
+    actuated = set(ctx.actuated_names) if ctx.actuated_names is not None else set(names)
+    patterns = spec.get("dofs")
+    candidates = [n for n in names if n in SURFACE_JOINTS and n in actuated]
+    if patterns:
+        chosen = [n for n in candidates if any(fnmatch.fnmatch(n, p) for p in patterns)]
+        if not chosen:
+            raise InputError(where, "dofs", f"patterns matching DOFs with a strength surface ({candidates})", patterns)
+        candidates = chosen
+    out = []
+    for n in candidates:
+        joint = SURFACE_JOINTS[n]
+        j = model.joints[names.index(n)]
+        anat = j.anatomical or {}
+        surf, dom = {}, None
+        for direction in DIRECTIONS:
+            row = select_row(fits, fits_path, joint=joint, direction=direction, **select)
+            mean = LogisticSurface(*(float(row[p]) for p in PARAMETER_NAMES), angle_shape=str(row["form"]))
+            surf[direction] = percentile_surface(mean, pct, float(row["cv"]))
+            d = (float(row["angle_min"]), float(row["angle_max"]), float(row["velocity_max"]))
+            # both directions of a joint are fitted on the joint's one declared range
+            dom = d if dom is None else (max(dom[0], d[0]), min(dom[1], d[1]), min(dom[2], d[2]))
+        ar, vm = (dom[0], dom[1]), dom[2]
+        scale = {k: float(s.extrema(ar, (-vm, vm))[1]) for k, s in surf.items()}
+        region = str(regions.get(joint, JOINT_REGIONS[joint]))
+        out.append(DofStrength(n, names.index(n), joint, region, float(anat.get("sign", 1)), float(anat.get("zero", 0.0)),
+                               offsets.get(joint, 0.0), surf["flexion"], surf["extension"], ar, vm, scale))
+    for region in dict.fromkeys(d.region for d in out):
+        ctx.params.add(capacity_parameter(region), 1.0, "1")
+    return tuple(out), pct, fits_path
+
+
 @register
 @dataclass
 class StrengthLimits(Term):
@@ -187,56 +245,8 @@ class StrengthLimits(Term):
 
     @classmethod
     def from_spec(cls, spec, ctx):
-        where = ctx.path
-        if "surfaces" not in spec:
-            raise InputError(where, "surfaces", "the path of the strength stage's fits table (results/strength/fits.parquet)")
-        root = Path((ctx.task or {}).get("root", ".")) if isinstance(ctx.task, dict) else Path(".")
-        fits_path = Path(spec["surfaces"])
-        if not fits_path.is_absolute():
-            fits_path = root / fits_path
-        fits = read_fits(fits_path, where)
-        pct = float(spec.get("percentile", 50))
-        if not 0 < pct < 100:
-            raise InputError(where, "percentile", "a percentile in (0, 100)", spec.get("percentile"))
-        select = {"source": spec.get("source", "anderson2007"), "sex": spec.get("sex", "male"),
-                  "age_group": str(spec.get("age_group", "18-25"))}
-        regions = dict(JOINT_REGIONS)
-        regions.update(spec.get("regions", {}) or {})
-        offsets = {k: float(v) * np.pi / 180.0 for k, v in (spec.get("angle_offset_deg", {}) or {}).items()}
-        for k in offsets:
-            if k not in JOINT_REGIONS:
-                raise InputError(where, f"angle_offset_deg.{k}", f"a strength joint, one of {sorted(JOINT_REGIONS)}", k)
-        model = ctx.model
-        names = [j.name for j in model.joints]
-        actuated = set(ctx.actuated_names) if ctx.actuated_names is not None else set(names)
-        patterns = spec.get("dofs")
-        candidates = [n for n in names if n in SURFACE_JOINTS and n in actuated]
-        if patterns:
-            chosen = [n for n in candidates if any(fnmatch.fnmatch(n, p) for p in patterns)]
-            if not chosen:
-                raise InputError(where, "dofs", f"patterns matching DOFs with a strength surface ({candidates})", patterns)
-            candidates = chosen
-        out = []
-        for n in candidates:
-            joint = SURFACE_JOINTS[n]
-            j = model.joints[names.index(n)]
-            anat = j.anatomical or {}
-            surf, dom = {}, None
-            for direction in DIRECTIONS:
-                row = select_row(fits, fits_path, joint=joint, direction=direction, **select)
-                mean = LogisticSurface(*(float(row[p]) for p in PARAMETER_NAMES), angle_shape=str(row["form"]))
-                surf[direction] = percentile_surface(mean, pct, float(row["cv"]))
-                d = (float(row["angle_min"]), float(row["angle_max"]), float(row["velocity_max"]))
-                # both directions of a joint are fitted on the joint's one declared range
-                dom = d if dom is None else (max(dom[0], d[0]), min(dom[1], d[1]), min(dom[2], d[2]))
-            ar, vm = (dom[0], dom[1]), dom[2]
-            scale = {k: float(s.extrema(ar, (-vm, vm))[1]) for k, s in surf.items()}
-            region = str(regions.get(joint, JOINT_REGIONS[joint]))
-            out.append(DofStrength(n, names.index(n), joint, region, float(anat.get("sign", 1)), float(anat.get("zero", 0.0)),
-                                   offsets.get(joint, 0.0), surf["flexion"], surf["extension"], ar, vm, scale))
-        for region in dict.fromkeys(d.region for d in out):
-            ctx.params.add(capacity_parameter(region), 1.0, "1")
-        return cls(**_common(spec), dofs=tuple(out), percentile=pct, surfaces_file=str(fits_path))
+        dofs, pct, fits_path = dof_strengths(spec, ctx)
+        return cls(**_common(spec), dofs=dofs, percentile=pct, surfaces_file=str(fits_path))
 
     # -- rows ------------------------------------------------------------------------------
     @property
@@ -289,6 +299,67 @@ class StrengthLimits(Term):
         n = v.numel()
         sc = self.scales()
         return v / ca.DM(sc), np.zeros(n), np.full(n, np.inf), sc
+
+
+@register
+@dataclass
+class StrengthEffort(Term):
+    """Dynamic effort normalised by the strength surfaces (issue 17 sec. 2): the integral
+    of sum_i (tau_i / S_i(q_i, qd_i))^2 over the DOFs with a surface, S the surface of the
+    torque's direction (flexion for s tau > 0, extension for s tau < 0) at the task's
+    percentile times the region's capacity, and of (tau_i / limit_i)^2 (eq. 7.26's
+    constant torque_limit) over the other actuated DOFs. Angle and velocity then decide
+    what a torque costs: the same torque costs more where the joint is weak (at the end
+    of its range, when shortening fast). The direction switches smoothly:
+    S = w S_flex + (1 - w) S_ext with w = (1 + tanh(s tau / switch_Nm)) / 2.
+    Active torques (less the passive moments), as joint_torques's cost."""
+
+    kind = "strength_effort"
+    modes = ("cost",)
+    needs_dynamics = True
+    schema_props = {**StrengthLimits.schema_props,
+                    "switch_Nm": {"type": "number", "exclusiveMinimum": 0, "description": "width of the direction switch (default 1 N m)"}}
+    dofs: tuple = ()
+    actuated: tuple = ()  # model indices of the actuated DOFs, the value's order
+    limits: np.ndarray | None = None
+    switch: float = 1.0
+    percentile: float = 50.0
+
+    @classmethod
+    def from_spec(cls, spec, ctx):
+        if ctx.torque_limits is None:
+            raise InputError(ctx.path, "torque_limits_Nm", "the constant torque limits that normalise the DOFs without a strength surface")
+        dofs, pct, _ = dof_strengths(spec, ctx)
+        ctx.params.add("torque_limit", ctx.torque_limits, "N m")
+        names = [j.name for j in ctx.model.joints]
+        actuated = tuple(names.index(n) for n in ctx.actuated_names)
+        return cls(**_common(spec), dofs=dofs, actuated=actuated, limits=np.asarray(ctx.torque_limits, float),
+                   switch=float(spec.get("switch_Nm", 1.0)), percentile=pct)
+
+    def strength(self, d, q, qd, tau, capacity=1.0):
+        """S (N m) of DofStrength d for the torque tau (smooth in tau), times capacity."""
+        sf, se = d.strengths(q, qd)
+        w = 0.5 * (1.0 + ca.tanh(d.sign * tau / self.switch)) if _is_symbolic(tau) else 0.5 * (1.0 + np.tanh(d.sign * tau / self.switch))
+        return (w * sf + (1.0 - w) * se) * capacity
+
+    def value(self, nodes):
+        """(n_actuated,) N m: tau_i limit_i / S_i where a surface covers DOF i, else tau_i;
+        divided by the limits (normaliser) each squares to (tau / S)^2 or (tau / limit)^2."""
+        nd = nodes[0]
+        tau = nd.tau_active
+        by_index = {d.index: d for d in self.dofs}
+        rows = []
+        for k, i in enumerate(self.actuated):
+            d = by_index.get(i)
+            if d is None:
+                rows.append(tau[i])
+                continue
+            S = self.strength(d, nd.q[i], nd.qd[i], tau[i], nd.param(capacity_parameter(d.region)))
+            rows.append(tau[i] * float(self.limits[k]) / S)
+        return ca.vertcat(*rows)
+
+    def normaliser(self):
+        return ca.DM(self.limits)
 
 
 # -- the fits table ------------------------------------------------------------------------
