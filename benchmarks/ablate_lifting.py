@@ -31,7 +31,7 @@ sys.path.insert(0, str(REPO / "src"))
 from variant_task import variant_task  # noqa: E402
 from predyn.io import read_table, write_table  # noqa: E402
 from predyn.tasks.lifting import build_lifting_case, load_lifting_task  # noqa: E402
-from predyn.tasks.wholebody_run import evaluate_grid, grf_table, profiles_table, solve_stages  # noqa: E402
+from predyn.tasks.wholebody_run import evaluate_grid, grf_table, grid_profiles, solve_stages  # noqa: E402
 from predyn.validate import lifting as vl  # noqa: E402
 
 TRIALS = ("stoop1", "stoop2")
@@ -148,7 +148,7 @@ def run_variant(name, fn, case, trials):
     box = setup.extra_tables(ev)["box"][0]
     summary = pd.DataFrame([{"stage": use, "success": bool(sol["success"]), "status": sol["status"],
                              "body_mass_kg": setup.body.mass}])
-    pred = {"profiles": profiles_table(setup, ev), "grf": grf_table(ev), "box": box, "summary": summary}
+    pred = {"profiles": grid_profiles(setup, ev), "grf": grf_table(ev), "box": box, "summary": summary}
     names = setup.model.dof_names
     qend = {n: float(np.degrees(ev["q"][i, -1])) for i, n in enumerate(names)}
     end = {"end_pelvis_tilt_deg": qend["pelvis_tilt"], "end_spine_flexion_sum_deg": sum(qend[f"spine{k}_flexion"] for k in (1, 2, 3, 4)),

@@ -30,7 +30,7 @@ sys.path.insert(0, str(REPO / "src"))
 from variant_task import variant_task  # noqa: E402
 from predyn.io import write_table  # noqa: E402
 from predyn.tasks.wholebody import build_wholebody_case, load_wholebody_task  # noqa: E402
-from predyn.tasks.wholebody_run import evaluate_grid, grf_table, profiles_table, solve_stages, zmp_checks  # noqa: E402
+from predyn.tasks.wholebody_run import evaluate_grid, grf_table, grid_profiles, solve_stages, zmp_checks  # noqa: E402
 from predyn.validate.walking import compare_to_schwartz, stride_curves  # noqa: E402
 
 ASIS_PSIS_TILT_DEG = 9.9  # the wholebody model's home ASIS-PSIS tilt (validate config)
@@ -155,7 +155,7 @@ def run_variant(name, fn, case, data_dir, seed=None, noise=0.03):
     opt = stages["optimal"]
     ev = evaluate_grid(setup, opt["x"], opt["p"], 101)
     zmp = zmp_checks(ev)
-    curves = stride_curves(profiles_table(setup, ev), grf_table(ev), None, setup.body.mass, asis_psis_tilt_deg=ASIS_PSIS_TILT_DEG)
+    curves = stride_curves(grid_profiles(setup, ev), grf_table(ev), None, setup.body.mass, asis_psis_tilt_deg=ASIS_PSIS_TILT_DEG)
     cmp = compare_to_schwartz(curves, Path(data_dir) / "normative" / "schwartz2008")
     # effort share per DOF: integral of (tau_active / limit)^2 over the step, on the output grid
     effort = {}
@@ -180,7 +180,7 @@ def run_variant(name, fn, case, data_dir, seed=None, noise=0.03):
         row[f"{r.quantity}:r2"] = r.r2_keyframes
     ref = {f"{r.quantity}:peak": r.peak_reference for r in cmp.itertuples(index=False)}
     ref.update({f"{r.quantity}:min": r.min_reference for r in cmp.itertuples(index=False)})
-    row["_profiles"] = profiles_table(setup, ev).assign(tau_passive=np.concatenate(list(ev["tau_passive"])))
+    row["_profiles"] = grid_profiles(setup, ev).assign(tau_passive=np.concatenate(list(ev["tau_passive"])))
     return row, ref, curves
 
 

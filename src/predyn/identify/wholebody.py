@@ -117,11 +117,10 @@ class WholeBodyPredictor:
         return self.curves(ev), {"success": bool(opt["success"]), "status": str(opt["status"]), "solve_s": solve_s}
 
     def curves(self, ev):
-        from predyn.tasks.case_tables import profiles_table
-        from predyn.tasks.wholebody_run import grf_table
+        from predyn.tasks.wholebody_run import grf_table, grid_profiles
 
         s = self.setup
-        prof = profiles_table(s.model, ev["t"], ev["q"], ev["qd"], ev["qdd"], ev["tau"])
+        prof = grid_profiles(s, ev)
         if self.engine == "walking":
             from predyn.validate.determinants import pelvis_asis_psis_tilt
             from predyn.validate.walking import stride_curves

@@ -170,6 +170,11 @@ def evaluate_grid(setup, x, p, n_points):
             "com": stack(11), "tau_passive": stack(12), "zmp_height": stack(13).ravel(), "tau_active": stack(3) - stack(12), "phase": [_phase_of(setup, uk).name for uk in u], "y": np.column_stack(ys), "p": np.asarray(p, float)}
 
 
+def grid_profiles(setup, ev):
+    """The profiles table (predyn.tasks.case_tables.profiles_table) of an evaluated grid."""
+    return profiles_table(setup.model, ev["t"], ev["q"], ev["qd"], ev["qdd"], ev["tau"])
+
+
 def grf_table(ev):
     frames = []
     for side in ("r", "l"):
@@ -312,7 +317,7 @@ def write_case(setup, stages, out, metadata, progress=None):
     if "figures" in out:
         files["figures"] = lambda path: setup.write_figures(ev, rows, path)
     write_case_tables(out, meta, summary=rows, summary_units=units,
-                      profiles=profiles_table(setup.model, ev["t"], ev["q"], ev["qd"], ev["qdd"], ev["tau"]),
+                      profiles=grid_profiles(setup, ev),
                       tables=tables, files=files)
     progress(f"wrote {Path(out['summary']).parent}")
     return ev, rows

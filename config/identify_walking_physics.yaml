@@ -1,0 +1,23 @@
+# Cost-weight identification of the walking step over physical criteria (issue 17 sec. 3):
+# the candidates are the effort and the two new terms that each moved the step towards the
+# measured walks in the ablations (docs/realism.md, "New terms"): the book's mechanical
+# energy (eq. 5.8) and head stability (the head's accelerations, Dorn et al. 2015) - no
+# criterion on the pelvis itself. Opt in, over the default config:
+#   tools/run.sh results/identify/walking/walking_physics_subject01/weights.parquet --configfile config/identify_walking_physics.yaml
+# Train: the processed subject01 walk (its mean gait cycle); test: Schwartz 2008 Free (never fitted).
+identify:
+  - name: walking_physics_subject01
+    description: "walking step: effort + mechanical energy + head stability, fitted to subject01_walk1, tested on Schwartz 2008 Free"
+    task: config/tasks/walking.yaml
+    case: step
+    terms: [joint_torques, mechanical_energy, head_stability]
+    add_terms:
+      - {type: mechanical_energy, name: mechanical_energy, weight: 0.0}
+      - {type: point_acceleration, name: head_stability, points: [head_front_r, head_front_l, head_back_r, head_back_l], weight: 0.0}
+    default: {joint_torques: 1.0, mechanical_energy: 0.0, head_stability: 0.0}
+    start: {joint_torques: 0.6, mechanical_energy: 0.2, head_stability: 0.2}
+    train:
+      - {trial: subject01_walk1}
+    test:
+      - {schwartz2008: Free}
+    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 25}
