@@ -5,7 +5,15 @@ A *node* is a tuple of normalised times (one time for a path constraint or a qua
 point, two for a symmetry condition between 0 and T). Its local vector y stacks, for each
 of its times, q, qd, qdd of the active DOFs (rad, m, per s, per s^2) and then every
 auxiliary variable; y = A_k x + b_k is affine in the NLP variables x (the spline basis is
-linear and T is fixed). Nodes sharing one SX function h(y, p) -> (g[n_g], c) form a
+linear and T is fixed).
+
+Free final time (Layout.free_time): T (s) is the auxiliary variable "T", so it is in
+every node's y. The node matrix then gives the derivatives in normalised time u = t / T
+(dq/du, d2q/du2), and the engine wraps each group's function h(y, p) into
+h'(y', p) = h(y(y'), p) with qd = (dq/du) / T, qdd = (d2q/du2) / T^2 (node times are
+u T); a group whose cost is an integral (`time_weighted`: weights are the quadrature
+weights in u) has its cost multiplied by T. The derivatives stay assembled per node:
+T is one more entry of y. Nodes sharing one SX function h(y, p) -> (g[n_g], c) form a
 `NodeGroup`. The NLP is
 
     min  sum_groups sum_k w_k c(y_k, p)      s.t.  lb <= g(y_k, p) <= ub,  lbx <= x <= ubx
@@ -60,6 +68,9 @@ class NodeGroup:
     inner: ca.Function | None = None
     # a callable building the Function (y, p) -> (z, dz/dy) of inner in closed form, or None
     inner_jac: object = None
+    # weights are quadrature weights in u and the cost an integral over [0, T]: the engine
+    # multiplies it by T (a number, or the variable T of a free-time Layout)
+    time_weighted: bool = False
 
     def __post_init__(self):
         if not self.labels:
@@ -77,7 +88,8 @@ class NodeGroup:
 @dataclass
 class Layout:
     """The NLP variables: control points of the active DOFs (n_a, M) column-major, then
-    auxiliary scalars by name; T fixed (s); `breakpoints`: the spline's inner knots (None:
+    auxiliary scalars by name; T fixed (s) or, with free_time, the auxiliary "T" (s;
+    `duration` is then its nominal value); `breakpoints`: the spline's inner knots (None:
     uniform)."""
 
     dof_names: tuple
@@ -85,6 +97,15 @@ class Layout:
     duration: float
     aux_names: tuple = ()
     breakpoints: tuple | None = None
+    free_time: bool = False
+
+    def __post_init__(self):
+        if self.free_time and "T" not in self.aux_names:
+            raise ValueError("a free-time Layout needs the auxiliary variable 'T' in aux_names")
+
+    def t_index(self):
+        """Index of T in x (free time only)."""
+        return self.n_active * self.n_control + self.aux_names.index("T")
 
     @property
     def n_active(self):
@@ -102,8 +123,10 @@ class Layout:
         return 3 * self.n_active * m + len(self.aux_names)
 
     def node_matrix(self, times):
-        """Sparse (n_y, n_x) A of one node with the given normalised times."""
-        na, M, T = self.n_active, self.n_control, self.duration
+        """Sparse (n_y, n_x) A of one node with the given normalised times (with free time,
+        the derivatives are those in u: the node functions scale them by T)."""
+        na, M = self.n_active, self.n_control
+        T = 1.0 if self.free_time else self.duration
         blocks = []
         eye = sp.identity(na, format="csr")
         for u in times:
@@ -131,6 +154,34 @@ class Layout:
         parts = [np.asarray(named["P"], float).reshape(-1, order="F")]
         parts += [np.atleast_1d(float(named[n])) for n in self.aux_names]
         return np.concatenate(parts)
+
+
+def time_inputs(layout, grp):
+    """The group as the engine evaluates it over `layout`: with a fixed T, a time-weighted
+    group's weights times T; with a free T, its function of y' (derivatives in u, T in
+    the auxiliaries) -> h(y, p) with qd = q_u / T, qdd = q_uu / T^2, the cost times T when
+    time-weighted (its inverse-dynamics split dropped: the Hessian is AD of the node)."""
+    import dataclasses
+
+    if not layout.free_time:
+        if not grp.time_weighted:
+            return grp
+        return dataclasses.replace(grp, weights=np.asarray(grp.weights, float) * layout.duration, time_weighted=False)
+    fun, m, na = grp.function, grp.times.shape[1], layout.n_active
+    n_y, n_p = fun.size1_in(0), fun.size1_in(1)
+    if n_y != layout.n_y(m):
+        raise ValueError(f"group {grp.name}: function input of size {n_y}, layout gives {layout.n_y(m)}")
+    y, p = ca.SX.sym("y", n_y), ca.SX.sym("p", n_p)
+    T = y[3 * na * m + layout.aux_names.index("T")]
+    parts = []
+    for j in range(m):
+        b = 3 * na * j
+        parts += [y[b : b + na], y[b + na : b + 2 * na] / T, y[b + 2 * na : b + 3 * na] / T**2]
+    parts.append(y[3 * na * m :])
+    outs = fun(ca.vertcat(*parts), p)
+    c = outs[1] * T if grp.time_weighted else outs[1]
+    wrapped = ca.Function(f"{fun.name()}_free_time", [y, p], [outs[0], c])
+    return dataclasses.replace(grp, function=wrapped, outer=None, inner=None, inner_jac=None, time_weighted=False)
 
 
 def _to_dm(a):
@@ -322,7 +373,8 @@ class AssembledNLP:
         self.id_jacobian = id_jacobian
         self.cost_hessian = cost_hessian
         self._native = NativeFunctions(compiler)
-        self.layout, self.groups, self.n_p = layout, list(groups), int(n_p)
+        # the groups as evaluated: time-weighted costs times T, free T an input (time_inputs)
+        self.layout, self.groups, self.n_p = layout, [time_inputs(layout, g) for g in groups], int(n_p)
         self.lbx, self.ubx = np.asarray(lbx, float), np.asarray(ubx, float)
         self.progress = progress or (lambda msg: None)
         nx = layout.n_x
