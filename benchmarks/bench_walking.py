@@ -87,6 +87,9 @@ VARIANTS = {
     "mumps_qamd": {"ipopt": {"mumps_pivot_order": 6}},
     "mumps_noscale": {"ipopt": {"mumps_scaling": 0}},
     "mumps_noperm": {"ipopt": {"mumps_permuting_scaling": 0}},
+    # the cost's Gauss-Newton Hessian (as lifting: J_r^T J_r of the effort's residuals,
+    # the constraints' curvature kept exact)
+    "gauss_newton": {"transcription": {"cost_hessian": "gauss_newton"}},
 }
 
 

@@ -61,6 +61,7 @@ $defs:
       compile: {enum: [auto, tcc, none], description: "Jacobians and Hessians of the node groups as compiled code (auto: with tcc when it is on PATH, else not; the same numbers, evaluated 2-3x faster, for about 2 s of compiling per large function; default none)"}
       hessian: {enum: [split, ad], description: "Lagrangian Hessian of the nodes that read the dynamics: split (default; by the chain rule through the inverse dynamics, 2-3x fewer operations) or ad (AD of the whole node function); the same numbers up to round-off"}
       id_jacobian: {enum: [closed_form, ad], description: "Jacobian of the inverse dynamics in the split nodes' Hessian and constraint Jacobian: ad (default) or closed_form (SpatialDynamics.id_derivatives where it applies: 1.6x faster constraint Jacobians, but the walking build takes longer and round-off moves the walking step to another local optimum)"}
+      cost_hessian: {enum: [exact, gauss_newton], description: "the objective's Hessian in the optimal stage: exact (default), or 2 J^T J of its residuals (positive semi-definite; the constraints' curvature stays exact)"}
   body:
     type: object
     required: [stature_m, mass_kg]

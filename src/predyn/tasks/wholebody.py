@@ -529,7 +529,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     opts = {f"ipopt.{k}": v for k, v in case.get("ipopt", {}).items()}
     nlp = AssembledNLP(layout, groups_out, params.size, lbx, ubx, options=opts, progress=progress,
                        compiler=trc.get("compile", "none"), hessian=trc.get("hessian", "split"),
-                       id_jacobian=trc.get("id_jacobian", "ad"))
+                       id_jacobian=trc.get("id_jacobian", "ad"), cost_hessian=trc.get("cost_hessian", "exact"))
     setup = WholeBodySetup(task, case, model, body, layout, phases + [end_instant(model, phases, jacs, rise)], params, nlp, terms, gait,
                            case.get("initial", {}),
                            params.pack(), 0.0, None if data_dir is None else Path(data_dir))
