@@ -55,6 +55,9 @@ $defs:
       between: {type: integer, minimum: 0, description: "constraint points inside each knot interval"}
       gauss: {type: integer, minimum: 1, description: "quadrature nodes per knot interval"}
       expand: {type: boolean, description: "expand the MX graph to SX before solving"}
+      engine:
+        enum: [mx, assembled]
+        description: "the NLP build: mx (one MX graph, predict.problem) or assembled (per-node SX functions, predict.node_problem); torque_variables use mx"
       torque_variables:
         type: boolean
         description: "torques as B-spline variables tied by tau - ID = 0 at the Greville abscissae (book 5.2)"

@@ -14,6 +14,7 @@ from predyn.errors import InputError
 from predyn.model import load_model
 from predyn.predict import constraints as C
 from predyn.predict import objectives as O
+from predyn.predict.node_problem import NodeProblem
 from predyn.predict.problem import Problem
 from predyn.predict.transcription import LoadSpec, Transcription
 from predyn.tasks.spec import angle_factor, load_task
@@ -87,7 +88,9 @@ def build_case(task, case_name, root=".", progress=None, overrides=None, weight_
     """Build the Problem of one case. task: a TaskSpec or a task file path; root: project
     directory the model path is relative to; overrides: dict merged over the case (e.g.
     {"transcription": {...}} for a convergence study); weight_parameters: each term's weight
-    an NLP parameter `cost_weight:<type>` (predyn.identify's inner solves)."""
+    an NLP parameter `cost_weight:<type>` (predyn.identify's inner solves). The case's
+    `transcription.engine`: "assembled" builds the assembled per-node NLP
+    (predyn.predict.node_problem; not with torque variables), "mx" (default) the MX one."""
     spec = task if hasattr(task, "cases") else load_task(task, root=root)
     case = dict(spec.case(case_name))
     for k, v in (overrides or {}).items():
@@ -138,7 +141,12 @@ def build_case(task, case_name, root=".", progress=None, overrides=None, weight_
                                         tolerance=float(c.get("tolerance", 0.0)), velocity=bool(c.get("velocity", False))))
     if torque_limits is not None:
         cons.append(C.TorqueLimits(magnitude=tuple(torque_limits)))
-    problem = Problem(tr, _terms(case, torque_limits, spec.path, weight_parameters), cons, expand=trc.get("expand", True), progress=progress)
+    terms = _terms(case, torque_limits, spec.path, weight_parameters)
+    if trc.get("engine", "mx") == "assembled" and tr.Ptau is None:
+        # the assembled per-node NLP (issue 18); torque variables stay on the MX Problem
+        problem = NodeProblem(tr, terms, cons, progress=progress)
+    else:
+        problem = Problem(tr, terms, cons, expand=trc.get("expand", True), progress=progress)
     setup = CaseSetup(spec, case, model, problem, tr, truth, nominal, torque_limits, q_start, q_end, scale)
     set_initial_guess(setup, case.get("initial", {}))
     return setup
