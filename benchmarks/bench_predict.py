@@ -1,7 +1,8 @@
 """Wall time of the benchmark solves: build, feasible and optimal stages (median of 5).
 
-Also compares the NLP construction and Hessian options on the same cases, in the same
-process: expand (MX -> SX) vs. not, exact Hessian vs. limited-memory BFGS.
+Also compares the NLP builds and Hessian options on the same cases, in the same process:
+the assembled per-node NLP (the task files' engine) and the MX build with expand (MX -> SX)
+or not, exact Hessian or limited-memory BFGS.
 
     .venv/bin/python benchmarks/bench_predict.py [--repeats 5] [--quick]
 
@@ -27,9 +28,10 @@ CASES = [("pendulum.yaml", c) for c in ("case1_effort", "case1_minmax", "case1_m
                                           "case2_minmax", "case3_effort", "case3_minmax", "case4_effort", "case4_minmax")]
 CASES += [("arm2_time_optimal.yaml", "time_optimal"), ("arm2_lift.yaml", "lift")]
 VARIANTS = {
-    "default (expand, exact Hessian)": ({"expand": True}, {}),
-    "no expand (MX), exact Hessian": ({"expand": False}, {}),
-    "expand, limited-memory Hessian": ({"expand": True}, {"ipopt.hessian_approximation": "limited-memory"}),
+    "assembled per-node NLP (task files)": ({"engine": "assembled"}, {}),
+    "MX, expand, exact Hessian": ({"engine": "mx", "expand": True}, {}),
+    "MX, no expand, exact Hessian": ({"engine": "mx", "expand": False}, {}),
+    "MX, expand, limited-memory Hessian": ({"engine": "mx", "expand": True}, {"ipopt.hessian_approximation": "limited-memory"}),
 }
 
 
@@ -68,7 +70,7 @@ def main():
                          "feasible_iterations": last["feasible_iterations"], "optimal_iterations": last["optimal_iterations"],
                          "T": last["T"], "objective": last["objective"], "status": last["status"]})
             r = rows[-1]
-            print(f"{spec.name:9s} {case:15s} {vname:32s} build {r['build_s']:.3f} s  solver {r['solver_s']:.3f} s  "
+            print(f"{spec.name:9s} {case:15s} {vname:36s} build {r['build_s']:.3f} s  solver {r['solver_s']:.3f} s  "
                   f"total {r['total_s']:.3f} s  it {r['feasible_iterations']}+{r['optimal_iterations']}  T {r['T']:.4f}  {r['status']}", flush=True)
     df = pd.DataFrame(rows)
     out = REPO / "results" / "benchmarks" / "predict.parquet"

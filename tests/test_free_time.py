@@ -117,3 +117,39 @@ def test_free_time_node_equals_fixed_time_node_at_that_T():
         a, b = gf.function(yf, 2.0), gx.function(yx, 2.0)
         np.testing.assert_allclose(np.asarray(a[0]), np.asarray(b[0]), rtol=1e-12)
         assert float(a[1]) * gf.weights[k] == pytest.approx(float(b[1]) * gx.weights[k], rel=1e-12)
+
+
+def _kron_node_matrix(lay, times):
+    """The per-node construction node_matrices replaced: basis row / T^d kron I per time."""
+    import scipy.sparse as sp
+
+    na, M, T = lay.n_active, lay.n_control, 1.0 if lay.free_time else lay.duration
+    blocks = []
+    for u in times:
+        for d in range(3):
+            row = lay.spline.basis([u], d)[0] / T**d
+            row[np.abs(row) < 1e-15] = 0.0
+            blocks.append(sp.kron(sp.csr_matrix(row[None, :]), sp.identity(na, format="csr")))
+    states = sp.vstack(blocks)
+    naux = len(lay.aux_names)
+    a = sp.hstack([states, sp.csr_matrix((states.shape[0], naux))])
+    if naux:
+        a = sp.vstack([a, sp.hstack([sp.csr_matrix((naux, na * M)), sp.identity(naux)])])
+    return a.tocsr()
+
+
+@pytest.mark.parametrize("free", [False, True])
+def test_node_matrices_equal_the_per_node_construction(free):
+    import scipy.sparse as sp
+
+    lay = Layout(("a", "b", "c"), 9, 0.83, aux_names=("T", "s"), free_time=free, breakpoints=(0.1, 0.25, 0.5, 0.6, 0.9))
+    rng = np.random.default_rng(4)
+    for m in (1, 2):
+        times = np.sort(rng.uniform(0, 1, (7, m)), axis=1)
+        times[0] = 0.0
+        times[-1] = 1.0
+        ref = sp.vstack([_kron_node_matrix(lay, t) for t in times]).tocsr()
+        got = lay.node_matrices(times)
+        assert got.shape == ref.shape
+        assert abs(got - ref).max() == 0.0  # the same values, bit for bit
+        np.testing.assert_array_equal((got != 0).toarray(), (ref != 0).toarray())

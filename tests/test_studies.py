@@ -20,7 +20,8 @@ from predyn.tasks.run import run_feasible, run_optimal
 from conftest import REPO
 
 LIFT = REPO / "config" / "tasks" / "arm2_lift.yaml"
-SMALL = {"transcription": {"control_points": 8}}  # a quick build of the lift
+# a quick build of the lift; on the MX build: the compiled-NLP cache (predict.cache) is its
+SMALL = {"transcription": {"control_points": 8, "engine": "mx"}}
 HAVE_TCC = find_compiler("auto") is not None
 needs_tcc = pytest.mark.skipif(not HAVE_TCC, reason="no tcc on PATH: the compiled NLP cache needs it (apt-get install tcc)")
 
@@ -156,7 +157,7 @@ def test_cached_solver_gives_identical_solutions_and_is_shared(tmp_path):
             assert a.objective == b.objective and a.max_violation == b.max_violation
     # NLP-parameter cases (load, torque limits) share one entry; a structural change does not
     assert len([d for d in cache.iterdir() if d.is_dir() and not d.name.startswith(".")]) == 1
-    other = lift_setup(cache, {"transcription": {"control_points": 9}})
+    other = lift_setup(cache, {"transcription": {"control_points": 9, "engine": "mx"}})
     assert other.problem.cache_info["cache"] == "miss"
     assert other.problem.cache_info["key"] != first.problem.cache_info["key"]
 

@@ -125,21 +125,34 @@ class Layout:
     def node_matrix(self, times):
         """Sparse (n_y, n_x) A of one node with the given normalised times (with free time,
         the derivatives are those in u: the node functions scale them by T)."""
-        na, M = self.n_active, self.n_control
+        return self.node_matrices(np.asarray(times, float)[None, :])
+
+    def node_matrices(self, times):
+        """Sparse (N n_y, n_x) stacked A_k of the nodes with normalised times (N, m): the
+        spline basis of all of them at once (equal to stacking node_matrix)."""
+        times = np.atleast_2d(np.asarray(times, float))
+        N, m = times.shape
+        na, M, naux = self.n_active, self.n_control, len(self.aux_names)
         T = 1.0 if self.free_time else self.duration
-        blocks = []
-        eye = sp.identity(na, format="csr")
-        for u in times:
-            for d in range(3):
-                row = self.spline.basis([u], d)[0] / T**d
-                row[np.abs(row) < 1e-15] = 0.0
-                blocks.append(sp.kron(sp.csr_matrix(row[None, :]), eye))
-        states = sp.vstack(blocks)
-        naux = len(self.aux_names)
-        a = sp.hstack([states, sp.csr_matrix((states.shape[0], naux))])
+        n_y = self.n_y(m)
+        rows, cols, vals = [], [], []
+        eye = np.arange(na)
+        for d in range(3):
+            B = self.spline.basis(times.ravel(), d) / T**d  # (N m, M)
+            B[np.abs(B) < 1e-15] = 0.0
+            r, c = np.nonzero(B)
+            k, j = np.divmod(r, m)
+            rows.append(((k * n_y + (3 * j + d) * na)[:, None] + eye).ravel())
+            cols.append(((c * na)[:, None] + eye).ravel())
+            vals.append(np.repeat(B[r, c], na))
         if naux:
-            a = sp.vstack([a, sp.hstack([sp.csr_matrix((naux, na * M)), sp.identity(naux)])])
-        return a.tocsr()
+            k = np.repeat(np.arange(N), naux)
+            a = np.tile(np.arange(naux), N)
+            rows.append(k * n_y + 3 * na * m + a)
+            cols.append(na * M + a)
+            vals.append(np.ones(N * naux))
+        shape = (N * n_y, self.n_x)
+        return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=shape)
 
     def unpack(self, x):
         """Named trajectory {'P': (n_a, M), aux name: value} of a flat x."""
@@ -388,7 +401,7 @@ class AssembledNLP:
         for grp in self.groups:
             N, fun = grp.n, grp.function
             n_y = fun.size1_in(0)
-            A = sp.vstack([layout.node_matrix(t) for t in grp.times]).tocsr()
+            A = layout.node_matrices(grp.times)
             self.A.append(A)
             Adm = _to_dm(A)
             Y = ca.reshape(ca.mtimes(Adm, x), n_y, N)
