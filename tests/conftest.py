@@ -387,3 +387,36 @@ def rng():
 @pytest.fixture(scope="session")
 def models_dir():
     return MODELS
+
+
+# -- assembled NLPs: derivatives against AD and central differences ---------------------
+def assert_nlp_derivatives(nlp, xv, pv, lfv, lgv, e=1e-6):
+    """An AssembledNLP's gradient, constraint Jacobian and Lagrangian Hessian at (xv, pv)
+    (multipliers lfv, lgv) equal CasADi's AD of its f and g, and the first two central
+    differences of f and g with step e."""
+    import casadi as ca
+
+    n_x, n_p = len(xv), len(pv)
+    x, p = ca.MX.sym("x", n_x), ca.MX.sym("p", n_p)
+    lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", nlp.n_constraints)
+    f, g = nlp.fg(x, p)
+    ad_grad = ca.Function("g", [x, p], [ca.gradient(f, x)])
+    ad_jac = ca.Function("j", [x, p], [ca.jacobian(g, x)])
+    ad_hess = ca.Function("h", [x, p, lf, lg], [ca.hessian(lf * f + ca.dot(lg, g), x)[0]])
+    gf = np.asarray(nlp.derivatives["grad_f"](xv, pv)[1]).ravel()
+    jg = np.asarray(ca.densify(nlp.derivatives["jac_g"](xv, pv)[1]))
+    H = np.asarray(ca.densify(nlp._hessian()(xv, pv, lfv, lgv)))
+    H = np.triu(H) + np.triu(H, 1).T
+    np.testing.assert_allclose(gf, np.asarray(ad_grad(xv, pv)).ravel(), rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(jg, np.asarray(ca.densify(ad_jac(xv, pv))), rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(H, np.asarray(ca.densify(ad_hess(xv, pv, lfv, lgv))), rtol=1e-9, atol=1e-9)
+    fd_grad, fd_jac = np.zeros(n_x), np.zeros_like(jg)
+    for k in range(n_x):
+        d = np.zeros(n_x)
+        d[k] = e
+        fp, gp = (np.asarray(v).ravel() for v in nlp.fg(xv + d, pv))
+        fm, gm = (np.asarray(v).ravel() for v in nlp.fg(xv - d, pv))
+        fd_grad[k] = (fp - fm)[0] / (2 * e)
+        fd_jac[:, k] = (gp - gm) / (2 * e)
+    np.testing.assert_allclose(gf, fd_grad, rtol=1e-6, atol=1e-6)
+    np.testing.assert_allclose(jg, fd_jac, rtol=1e-6, atol=1e-6)

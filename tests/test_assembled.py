@@ -12,7 +12,7 @@ from predyn.dynamics import Dynamics
 from predyn.model import load_model
 from predyn.predict.assembled import AssembledNLP, Layout, NodeGroup
 
-from conftest import MODELS
+from conftest import MODELS, assert_nlp_derivatives
 
 
 def _problem(T=0.8, compiler="none", split=False, hessian="split"):
@@ -44,36 +44,11 @@ def _problem(T=0.8, compiler="none", split=False, hessian="split"):
 
 def test_assembled_derivatives_match_casadi_ad_and_finite_differences():
     _, lay, nlp = _problem()
-    x = ca.MX.sym("x", lay.n_x)
-    p = ca.MX.sym("p", 2)
-    lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", nlp.n_constraints)
-    f, g = nlp.fg(x, p)
-    ad_grad = ca.Function("g", [x, p], [ca.gradient(f, x)])
-    ad_jac = ca.Function("j", [x, p], [ca.jacobian(g, x)])
-    ad_hess = ca.Function("h", [x, p, lf, lg], [ca.hessian(lf * f + ca.dot(lg, g), x)[0]])
     rng = np.random.default_rng(0)
     for _ in range(3):
         xv = rng.uniform(-1, 1, lay.n_x)
         pv = rng.uniform(0.5, 2.0, 2)
-        lfv, lgv = 0.7, rng.standard_normal(nlp.n_constraints)
-        gf = np.asarray(nlp.derivatives["grad_f"](xv, pv)[1]).ravel()
-        jg = np.asarray(ca.densify(nlp.derivatives["jac_g"](xv, pv)[1]))
-        H = np.asarray(ca.densify(nlp._hessian()(xv, pv, lfv, lgv)))
-        H = np.triu(H) + np.triu(H, 1).T
-        np.testing.assert_allclose(gf, np.asarray(ad_grad(xv, pv)).ravel(), rtol=1e-10, atol=1e-10)
-        np.testing.assert_allclose(jg, np.asarray(ca.densify(ad_jac(xv, pv))), rtol=1e-10, atol=1e-10)
-        np.testing.assert_allclose(H, np.asarray(ca.densify(ad_hess(xv, pv, lfv, lgv))), rtol=1e-9, atol=1e-9)
-        # and central differences of the (numeric) f and g
-        e, fd_grad, fd_jac = 1e-6, np.zeros(lay.n_x), np.zeros_like(jg)
-        for k in range(lay.n_x):
-            d = np.zeros(lay.n_x)
-            d[k] = e
-            fp, gp = (np.asarray(v).ravel() for v in nlp.fg(xv + d, pv))
-            fm, gm = (np.asarray(v).ravel() for v in nlp.fg(xv - d, pv))
-            fd_grad[k] = (fp - fm)[0] / (2 * e)
-            fd_jac[:, k] = (gp - gm) / (2 * e)
-        np.testing.assert_allclose(gf, fd_grad, rtol=1e-6, atol=1e-6)
-        np.testing.assert_allclose(jg, fd_jac, rtol=1e-6, atol=1e-6)
+        assert_nlp_derivatives(nlp, xv, pv, 0.7, rng.standard_normal(nlp.n_constraints))
 
 
 @pytest.mark.parametrize("compiler", ["none", pytest.param("tcc", marks=pytest.mark.skipif(__import__("shutil").which("tcc") is None, reason="no tcc"))])

@@ -10,6 +10,8 @@ import pytest
 
 from predyn.predict.assembled import AssembledNLP, Layout, NodeGroup, time_inputs
 
+from conftest import assert_nlp_derivatives
+
 
 def _double_integrator(objective, n_control=12, between=3, a_max=None, T0=1.5):
     lay = Layout(("x",), n_control, T0, aux_names=("T",), free_time=True)
@@ -67,35 +69,11 @@ def test_min_time_with_bounded_acceleration_approaches_bang_bang():
 
 def test_free_time_derivatives_match_ad_and_finite_differences():
     lay, nlp, _ = _double_integrator("time_effort", n_control=7, a_max=2.0)
-    x, p = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", 1)
-    lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", nlp.n_constraints)
-    f, g = nlp.fg(x, p)
-    ad_grad = ca.Function("g", [x, p], [ca.gradient(f, x)])
-    ad_jac = ca.Function("j", [x, p], [ca.jacobian(g, x)])
-    ad_hess = ca.Function("h", [x, p, lf, lg], [ca.hessian(lf * f + ca.dot(lg, g), x)[0]])
     rng = np.random.default_rng(1)
     for _ in range(3):
         xv = rng.uniform(-1, 1, lay.n_x)
-        xv[lay.t_index()] = rng.uniform(0.5, 2.0)
-        pv, lfv, lgv = np.array([1.3]), 0.7, rng.standard_normal(nlp.n_constraints)
-        gf = np.asarray(nlp.derivatives["grad_f"](xv, pv)[1]).ravel()
-        jg = np.asarray(ca.densify(nlp.derivatives["jac_g"](xv, pv)[1]))
-        H = np.asarray(ca.densify(nlp._hessian()(xv, pv, lfv, lgv)))
-        H = np.triu(H) + np.triu(H, 1).T
-        np.testing.assert_allclose(gf, np.asarray(ad_grad(xv, pv)).ravel(), rtol=1e-10, atol=1e-10)
-        np.testing.assert_allclose(jg, np.asarray(ca.densify(ad_jac(xv, pv))), rtol=1e-10, atol=1e-10)
-        np.testing.assert_allclose(H, np.asarray(ca.densify(ad_hess(xv, pv, lfv, lgv))), rtol=1e-9, atol=1e-9)
-        # central differences in every variable, T included
-        e, fd_grad, fd_jac = 1e-6, np.zeros(lay.n_x), np.zeros_like(jg)
-        for k in range(lay.n_x):
-            d = np.zeros(lay.n_x)
-            d[k] = e
-            fp, gp = (np.asarray(v).ravel() for v in nlp.fg(xv + d, pv))
-            fm, gm = (np.asarray(v).ravel() for v in nlp.fg(xv - d, pv))
-            fd_grad[k] = (fp - fm)[0] / (2 * e)
-            fd_jac[:, k] = (gp - gm) / (2 * e)
-        np.testing.assert_allclose(gf, fd_grad, rtol=1e-6, atol=1e-6)
-        np.testing.assert_allclose(jg, fd_jac, rtol=1e-6, atol=1e-6)
+        xv[lay.t_index()] = rng.uniform(0.5, 2.0)  # central differences in every variable, T included
+        assert_nlp_derivatives(nlp, xv, np.array([1.3]), 0.7, rng.standard_normal(nlp.n_constraints))
 
 
 def test_free_time_node_equals_fixed_time_node_at_that_T():
