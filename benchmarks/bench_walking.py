@@ -42,6 +42,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
@@ -91,6 +92,14 @@ VARIANTS = {
     # the constraints' curvature kept exact)
     "gauss_newton": {"transcription": {"cost_hessian": "gauss_newton"}},
 }
+_TERMS = yaml.safe_load((REPO / "config" / "tasks" / "walking.yaml").read_text())["terms"]
+_LIMITS = lambda t: t["type"] == "joint_torques" and t.get("mode") == "path"  # noqa: E731
+# a measurement, not a model: without the torque-limit rows, what an iteration costs (and
+# which optimum the step finds then)
+VARIANTS["no_torque_limit_rows"] = {"terms": [t for t in _TERMS if not _LIMITS(t)]}
+# the torque limits at every quadrature point as well as the knots (the task's default
+# before: 1888 rows instead of 908)
+VARIANTS["torque_limits_everywhere"] = {"terms": [dict(t, grid="all") if _LIMITS(t) else t for t in _TERMS]}
 
 
 STAGE_KEYS = ("solve_cpu_s", "t_f_s", "t_g_s", "t_grad_f_s", "t_jac_g_s", "t_hess_l_s", "t_functions_s", "n_f", "n_g", "n_grad_f",
@@ -108,7 +117,10 @@ def run_once(task, case, variant, data_dir, cache):
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     st = dict(stages)
     # the answer's check on the output grid (not timed): ZMP inside its polygon
-    zmp = zmp_checks(evaluate_grid(setup, st["optimal"]["x"], st["optimal"]["p"], 101))
+    ev = evaluate_grid(setup, st["optimal"]["x"], st["optimal"]["p"], 101)
+    zmp = zmp_checks(ev)
+    lim = np.asarray(ev["p"])[setup.body.params.slice("torque_limit")]
+    zmp["max_torque_limit_ratio"] = float(np.max(np.abs(ev["tau_active"][setup.body.actuated]) / lim[:, None]))
     nt = setup.nlp.timing
     row = {"case": case, "variant": variant, "cache": cache, "n_variables": setup.nlp.n_variables,
            "n_constraints": setup.nlp.n_constraints, "build_s": setup.build_s, "build_cpu_s": build_cpu,
@@ -120,7 +132,7 @@ def run_once(task, case, variant, data_dir, cache):
            "feasible_iterations": st["feasible"]["iterations"], "optimal_iterations": st["optimal"]["iterations"],
            "status": st["optimal"]["status"], "feasible_status": st["feasible"]["status"],
            "objective": st["optimal"]["objective"], "wall_s": wall, "cpu_s": cpu,
-           "zmp_inside_share": zmp["zmp_inside_share"], "max_violation": st["optimal"]["max_violation"]}
+           "zmp_inside_share": zmp["zmp_inside_share"], "max_torque_limit_ratio": zmp["max_torque_limit_ratio"], "max_violation": st["optimal"]["max_violation"]}
     for stage in ("feasible", "optimal"):
         tm = st[stage].get("timing", {})
         row.update({f"{stage}_{k}": tm.get(k, np.nan) for k in STAGE_KEYS})

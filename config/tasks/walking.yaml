@@ -79,7 +79,12 @@ loads:
 transcription: {control_points: 8, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: none}
 terms:
   - {type: joint_torques, mode: cost, normalise: true}
-  - {type: joint_torques, mode: path}
+  # torque limits at the spline's knots and the phase ends (`grid: knots`), not at the 4
+  # Gauss points per interval: 1225 of the step's 1888 rows were these, and none binds
+  # between knots (bench_walking.py, variant torque_limits_everywhere: 0.29 -> 0.21 s per
+  # optimal iteration, J 0.4278 -> 0.4229, |tau| / limit <= 0.93 on the 101-point grid,
+  # which the summary's max_torque_limit_ratio reports)
+  - {type: joint_torques, mode: path, grid: knots}
   - {type: contact, mode: path, hold_tolerance_m: 0.002}  # a stance foot point may move 2 mm from touch-down
   # the sole's corner points and the toes (the model's centre points heel_*, ball_* lie
   # off the med-lat lines and would block rolling over them)

@@ -639,15 +639,28 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end, end_ph
                 groups_out.append(_group(f"contact_hold_{ph.name}", body, hold, [], ph, pairs, np.zeros(nodes.size - 1), n_p, na))
         dyn_terms = [t for t in terms if t.mode == "path" and at_quad and t.needs_dynamics and t.applies_to(ph)]
         cost_terms = [t for t in terms if t.mode == "cost" and t.at is None and t.applies_to(ph)]
+        # dynamics terms with `grid: knots`: held at the knots inside the phase and its
+        # ends only, not at the quadrature points (fewer rows; the output grid checks them)
+        for t in dyn_terms:
+            if t.grid not in ("all", "knots"):
+                raise ValueError(f"term {t.kind!r}: grid {t.grid!r} for a term that reads the dynamics; use 'all' or 'knots'")
+        dyn_quad = [t for t in dyn_terms if t.grid != "knots"]
         sel = np.array([phase_of(u) is ph for u in ug])
         if (cost_terms or dyn_terms) and sel.any():
             us, ws = ug[sel], T * wg[sel]
-            if dyn_terms:
-                # the knots inside the phase too (weight 0 in the cost): a cubic's
-                # accelerations, and with them the ZMP, have a kink there
-                inner = [u for u in knots if ph.start < u < ph.end and not np.any(np.isclose(us, u))]
-                us, ws = np.concatenate([us, inner]), np.concatenate([ws, np.zeros(len(inner))])
-            groups_out.append(_group(f"dynamics_{ph.name}", body, dyn_terms, cost_terms, ph, us[:, None], ws, n_p, na))
+            inner = [u for u in knots if ph.start < u < ph.end and not np.any(np.isclose(us, u))]
+            if len(dyn_quad) < len(dyn_terms):
+                if cost_terms or dyn_quad:
+                    groups_out.append(_group(f"dynamics_{ph.name}", body, dyn_quad, cost_terms, ph, us[:, None], ws, n_p, na))
+                if inner:
+                    groups_out.append(_group(f"dynamics_{ph.name}_knots", body, dyn_terms, [], ph, np.array(inner)[:, None],
+                                             np.zeros(len(inner)), n_p, na))
+            else:
+                if dyn_terms:
+                    # the knots inside the phase too (weight 0 in the cost): a cubic's
+                    # accelerations, and with them the ZMP, have a kink there
+                    us, ws = np.concatenate([us, inner]), np.concatenate([ws, np.zeros(len(inner))])
+                groups_out.append(_group(f"dynamics_{ph.name}", body, dyn_terms, cost_terms, ph, us[:, None], ws, n_p, na))
         if dyn_terms:
             # the phase's ends: the quadrature points stop short of them, where a rest
             # start or end has its largest accelerations and a contact switches
