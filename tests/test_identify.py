@@ -259,3 +259,26 @@ def test_fit_makes_one_prediction_per_weight_set_and_conditions():
     assert err[("identified", "train")] == pytest.approx(0.0)
     rows = {(r["trial"], r["weights"]): r["rms"] for r in fit}
     assert rows[("t2", "identified")] == pytest.approx(0.0) and rows[("loaded", "identified")] == pytest.approx(20.0)
+
+
+def test_identified_weights_apply_to_normalised_terms(tmp_path):
+    """The identification's weights are for cost terms divided by their feasible values:
+    a whole-body case with weights_from normalises them by default (and may say so, or
+    not, in the task file); a case without weights_from does not."""
+    import yaml
+
+    from predyn.tasks.wholebody import load_wholebody_task
+    from predyn.tasks.wholebody_run import normalises_objectives
+
+    assert normalises_objectives({"weights_from": "results/identify/walking/x/weights.parquet"})
+    assert not normalises_objectives({})
+    assert not normalises_objectives({"weights_from": "w.parquet", "normalise_objectives": False})
+    assert normalises_objectives({"normalise_objectives": True})
+    data = yaml.safe_load((REPO / "config/tasks/walking.yaml").read_text())
+    data["normalise_objectives"] = True
+    data["cases"].append({"name": "step_identified", "weights_from": "w.parquet", "normalise_objectives": False})
+    path = tmp_path / "walking.yaml"
+    path.write_text(yaml.safe_dump(data))
+    task = load_wholebody_task(path)
+    assert task.case("step")["normalise_objectives"] is True
+    assert task.case("step_identified")["normalise_objectives"] is False

@@ -135,6 +135,7 @@ properties:
       mass_kg: {type: number, exclusiveMinimum: 0}
   passive_moments: {$ref: "#/$defs/passive_moments"}
   weights_from: {type: string, description: "a weights table of rule identify (results/identify/<task>/<name>/weights.parquet, relative to the project root): its weights set on the cost terms it names (a term's name, else its type)"}
+  normalise_objectives: {type: boolean, description: "each cost term divided by its value at the feasible solution in the optimal stage (default: true with weights_from, whose identified weights are for normalised terms; else false)"}
   transcription: {$ref: "#/$defs/transcription"}
   loads: {type: array, items: {$ref: "#/$defs/load"}}
   terms: {type: array, items: {$ref: "#/$defs/term"}, minItems: 1}
@@ -170,3 +171,4 @@ properties:
         passive_moments: {$ref: "#/$defs/passive_moments"}
         body: {$ref: "#/$defs/body"}
         weights_from: {type: string, description: "a weights table of rule identify (results/identify/<task>/<name>/weights.parquet, relative to the project root): its weights set on the cost terms it names (a term's name, else its type)"}
+        normalise_objectives: {type: boolean, description: "each cost term divided by its value at the feasible solution in the optimal stage (default: true with weights_from, whose identified weights are for normalised terms; else false)"}

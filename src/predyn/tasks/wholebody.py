@@ -58,7 +58,7 @@ def merge_over(base, over):
 
 
 WALKING_CASE_KEYS = ("gait", "transcription", "loads", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal", "dynamics",
-                     "frozen_as_bounds", "body", "passive_moments", "weights_from")
+                     "frozen_as_bounds", "body", "passive_moments", "weights_from", "normalise_objectives")
 
 
 def case_model(task, case, root):

@@ -66,7 +66,7 @@ def solve_stages(setup, params=None, progress=None, start=None):
         return out
     named = named_trajectory(setup, feas["x"])
     x1 = map_named(setup, named)
-    if setup.case.get("normalise_objectives", False):
+    if normalises_objectives(setup.case):
         params = {**cost_scales(setup, x1, params), **params}
     p_one = P.pack({**params, "objective_weight": 1.0})
     j0 = float(nlp.fg(x1, p_one)[0])
@@ -79,6 +79,14 @@ def solve_stages(setup, params=None, progress=None, start=None):
     opt["p"] = p_opt
     out.append(("optimal", opt))
     return out
+
+
+def normalises_objectives(case):
+    """Whether the optimal stage divides each cost term by its value at the feasible
+    solution: the case's `normalise_objectives`, by default true exactly when it takes its
+    weights from an identification (`weights_from`), whose weights are for terms so
+    normalised (predyn.identify)."""
+    return bool(case.get("normalise_objectives", bool(case.get("weights_from"))))
 
 
 def term_costs(setup, x, params=None):
