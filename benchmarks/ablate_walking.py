@@ -129,6 +129,14 @@ VARIANTS = {
         if t["type"] == "joint_torques" and t.get("mode") == "cost" else t for t in d["terms"]]},
     # the two that each helped, together: head stability (weight 1) at 12 control points
     "head_stability_1_cp12": lambda d: _cp(12)(VARIANTS["head_stability_1"](d)),
+    # the weights identified on subject01_walk1 over effort, mechanical energy and head
+    # stability (config/identify_walking_physics.yaml; needs its weights.parquet)
+    "identified_physics": lambda d: {**_terms(d, add=[
+        {"type": "mechanical_energy", "mode": "cost", "name": "mechanical_energy"},
+        {"type": "point_acceleration", "mode": "cost", "name": "head_stability",
+         "points": ["head_front_r", "head_front_l", "head_back_r", "head_back_l"]}]),
+        "cases": [dict(c, weights_from="results/identify/walking/walking_physics_subject01/weights.parquet") if c["name"] == "step" else c
+                  for c in d["cases"]]},
     # the book's mechanical energy (eq. 5.8, |tau qd| of the active torques) and joint
     # accelerations (smoothness) next to the effort, two weights each
     **{f"mechanical_energy_{w:g}": _with({"type": "mechanical_energy", "mode": "cost", "weight": float(w)}) for w in (1, 10)},
