@@ -17,16 +17,13 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-_CACHE = {}
-
-
 def angular_momentum_function(dyn):
     """CasADi Function (q[n], qd[n]) -> (H[3] kg m^2/s about the whole-body COM, global
-    axes; G[3] m the COM) of a dynamics object (anything with `model` and `frames`)."""
-    key = id(dyn)
-    hit = _CACHE.get(key)
-    if hit is not None and hit[0] is dyn:
-        return hit[1]
+    axes; G[3] m the COM) of a dynamics object (anything with `model` and `frames`),
+    built once per object and kept on it."""
+    hit = getattr(dyn, "_angular_momentum_function", None)
+    if hit is not None:
+        return hit
     model = dyn.model
     n = model.ndof
     q, qd = ca.SX.sym("q", n), ca.SX.sym("qd", n)
@@ -46,7 +43,7 @@ def angular_momentum_function(dyn):
     for (_, lk), c in zip(links, cs):
         H = H + lk.mass * ca.cross(c - G, ca.jtimes(c, q, qd))
     f = ca.Function("angular_momentum", [q, qd], [H, G], ["q", "qd"], ["H", "G"])
-    _CACHE[key] = (dyn, f)
+    dyn._angular_momentum_function = f
     return f
 
 
