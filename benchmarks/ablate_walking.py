@@ -117,7 +117,7 @@ VARIANTS = {
     # weights: its size relative to the effort is not known; each row says what it does)
     **{f"angular_momentum_{w:g}": _with({"type": "angular_momentum", "mode": "cost", "weight": float(w)}) for w in (10, 100, 1000)},
     # head stability: the head's accelerations (four points, front and back) as a cost next
-    # to the effort (Dorn et al. 2015's criteria include it), two weights
+    # to the effort (one of Veerkamp et al. 2021's criteria), two weights
     **{f"head_stability_{w:g}": _with({"type": "point_acceleration", "mode": "cost", "weight": float(w),
                                        "points": ["head_front_r", "head_front_l", "head_back_r", "head_back_l"]}) for w in (1, 10)},
     # the effort normalised by the strength surfaces (angle- and velocity-dependent, the

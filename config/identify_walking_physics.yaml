@@ -1,7 +1,7 @@
 # Cost-weight identification of the walking step over physical criteria (issue 17 sec. 3):
 # the candidates are the effort and the two new terms that each moved the step towards the
 # measured walks in the ablations (docs/realism.md, "New terms"): the book's mechanical
-# energy (eq. 5.8) and head stability (the head's accelerations, Dorn et al. 2015) - no
+# energy (eq. 5.8) and head stability (the head's accelerations, Veerkamp et al. 2021) - no
 # criterion on the pelvis itself. Opt in, over the default config:
 #   tools/run.sh results/identify/walking/walking_physics_subject01/weights.parquet --configfile config/identify_walking_physics.yaml
 # Train: the processed subject01 walk (its mean gait cycle); test: Schwartz 2008 Free (never fitted).

@@ -83,9 +83,9 @@ class AngularMomentum(Term):
 @dataclass
 class PointAcceleration(Term):
     """Global accelerations (m/s^2) of model points, each divided by g: as a cost, head
-    stability (the head's accelerations, one of the criteria of Dorn et al. 2015, PLoS
-    ONE 10:e0121407, whose predicted gaits reached 92 % of joint angles within 1 SD);
-    points spread over the head (front and back) carry its angular acceleration too."""
+    stability (the head's accelerations; one of the criteria Veerkamp et al. 2021, J
+    Biomech 123:110530, weigh in their combined cost of predicted gait); points spread over
+    the head (front and back) carry its angular acceleration too."""
 
     kind = "point_acceleration"
     modes = ("cost",)
