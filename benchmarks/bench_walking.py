@@ -50,7 +50,7 @@ sys.path.insert(0, str(REPO / "src"))
 from predyn.io import write_table  # noqa: E402
 from predyn.predict.assembled import AssembledNLP  # noqa: E402
 from predyn.tasks.wholebody import build_wholebody_case, load_wholebody_task  # noqa: E402
-from predyn.tasks.wholebody_run import evaluate_grid, solve_stages, zmp_checks  # noqa: E402
+from predyn.tasks.wholebody_run import evaluate_grid, solve_stages  # noqa: E402
 
 VARIANTS = {
     "default": {},
@@ -116,11 +116,9 @@ def run_once(task, case, variant, data_dir, cache):
     stages = solve_stages(setup)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     st = dict(stages)
-    # the answer's check on the output grid (not timed): ZMP inside its polygon
-    ev = evaluate_grid(setup, st["optimal"]["x"], st["optimal"]["p"], 101)
-    zmp = zmp_checks(ev)
-    lim = np.asarray(ev["p"])[setup.body.params.slice("torque_limit")]
-    zmp["max_torque_limit_ratio"] = float(np.max(np.abs(ev["tau_active"][setup.body.actuated]) / lim[:, None]))
+    # the answer's checks on the output grid (not timed), as the summary has them: ZMP
+    # inside its polygon, largest |active torque| / limit
+    zmp = setup.summary_measures(evaluate_grid(setup, st["optimal"]["x"], st["optimal"]["p"], 101))
     nt = setup.nlp.timing
     row = {"case": case, "variant": variant, "cache": cache, "n_variables": setup.nlp.n_variables,
            "n_constraints": setup.nlp.n_constraints, "build_s": setup.build_s, "build_cpu_s": build_cpu,

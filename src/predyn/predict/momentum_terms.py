@@ -18,6 +18,7 @@ import casadi as ca
 import numpy as np
 
 from predyn.errors import InputError
+from predyn.predict.gait_terms import _check_points
 from predyn.predict.term_base import Term, _common, register
 
 __all__ = ["AngularMomentum", "PointAcceleration", "standing_com_height"]
@@ -97,10 +98,7 @@ class PointAcceleration(Term):
 
     @classmethod
     def from_spec(cls, spec, ctx):
-        names = {p.name for p in ctx.model.points}
-        for k, n in enumerate(spec.get("points", [])):
-            if n not in names:
-                raise InputError(ctx.path, f"terms.point_acceleration.points.{k}", f"a point of model {ctx.model.name}", n)
+        _check_points(ctx, {f"points.{k}": n for k, n in enumerate(spec.get("points", []))}, "point_acceleration")
         if not spec.get("points"):
             raise InputError(ctx.path, "terms.point_acceleration.points", "a list of model points (e.g. the head's)")
         return cls(**_common(spec), points=tuple(spec["points"]), axes=tuple(AXES[a] for a in spec.get("axes", ["x", "y", "z"])),
