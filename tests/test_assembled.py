@@ -283,3 +283,59 @@ def test_node_cache_prunes_least_recently_used(tmp_path):
     assert prune(tmp_path, max_mb=1.25) == 2  # to at most 1 MB: the two oldest go
     assert sorted(p.name for p in tmp_path.glob("*.so")) == ["f2_key.so", "f3_key.so", "f4_key.so"]
     assert not (tmp_path / "f0_key.json").exists()
+
+
+def test_serialized_function_cache(monkeypatch, tmp_path):
+    """cached_function: the first call builds and keeps the function, the second loads it
+    (build not called) and evaluates to the same numbers; another source function is
+    another entry; a damaged entry is rebuilt; with the cache off nothing is written."""
+    from predyn.predict.node_cache import cached_function
+
+    x = ca.SX.sym("x", 3)
+    src = ca.Function("src", [x], [ca.sin(x) * x[0]])
+    calls = []
+
+    def build(f=src):
+        calls.append(1)
+        return ca.Function("der", [x], [ca.jacobian(f(x), x)])
+
+    d1 = cached_function("der", src, build, deriver=__file__)
+    entries = list((tmp_path / "cache" / "node_functions").glob("der_*.casadi"))
+    assert len(calls) == 1 and len(entries) == 1
+    d2 = cached_function("der", src, build, deriver=__file__)
+    assert len(calls) == 1  # loaded, not built
+    v = np.array([0.3, -1.2, 2.0])
+    np.testing.assert_array_equal(np.asarray(d1(v)), np.asarray(d2(v)))
+    jac = np.diag(np.cos(v) * v[0]) + np.outer(np.sin(v), [1.0, 0.0, 0.0])  # d/dx of sin(x) x0, closed form
+    np.testing.assert_allclose(np.asarray(d2(v)), jac, rtol=0, atol=1e-14)
+    other = ca.Function("src", [x], [ca.cos(x) * x[1]])
+    cached_function("der", other, lambda: build(other), deriver=__file__)
+    assert len(calls) == 2 and len(list(entries[0].parent.glob("der_*.casadi"))) == 2
+    entries[0].write_bytes(b"damaged")
+    d3 = cached_function("der", src, build, deriver=__file__)
+    assert len(calls) == 3
+    np.testing.assert_array_equal(np.asarray(d3(v)), np.asarray(d1(v)))
+    monkeypatch.setenv("PREDYN_CACHE_DIR", "off")
+    cached_function("der", src, build, deriver=__file__)
+    assert len(calls) == 4
+
+
+def test_closed_form_availability_does_not_build_it():
+    """Asking whether the closed-form ID derivatives exist must not build them (1.7-2.5 s
+    of SX for the 55-DOF model, for nothing when the engine uses AD); the cached getter
+    gives the same function as the property."""
+    from types import SimpleNamespace
+
+    from predyn.dynamics.spatial import SpatialDynamics
+    from predyn.predict.dynamics_split import closed_form_available, id_derivatives
+
+    dyn = SpatialDynamics(load_model(MODELS / "arm2.yaml"))
+    body = SimpleNamespace(dyn=dyn, load_models={})
+    assert closed_form_available(body)
+    assert getattr(dyn, "_id_derivatives", None) is None
+    assert not closed_form_available(SimpleNamespace(dyn=Dynamics(load_model(MODELS / "arm2.yaml")), load_models={}))
+    f = id_derivatives(dyn)
+    q = [np.array([0.4, -0.7]), np.array([1.1, 0.3]), np.array([-0.5, 2.0])]
+    for a, b in zip(f(*q), dyn.id_derivatives(*q)):
+        np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=0, atol=1e-12)
+    assert id_derivatives(dyn) is f

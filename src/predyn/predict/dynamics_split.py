@@ -26,7 +26,22 @@ def _zero_gravity(dyn: DynamicsModel) -> DynamicsModel:
 
 
 def closed_form_available(body):
-    return hasattr(body.dyn, "id_derivatives") and not body.load_models
+    # asked of the class: on an instance the property would build the function
+    return hasattr(type(body.dyn), "id_derivatives") and not body.load_models
+
+
+def id_derivatives(dyn: DynamicsModel) -> ca.Function:
+    """dyn.id_derivatives, through the persistent cache (predyn.predict.node_cache): the
+    55-DOF model's takes 1.7-2.5 s to build and 0.13 s to load. Kept on dyn, once."""
+    fun = getattr(dyn, "_predyn_id_derivatives", None)
+    if fun is None:
+        import inspect
+
+        from predyn.predict.node_cache import cached_function
+
+        fun = cached_function("id_derivatives", dyn.inverse_dynamics, lambda: dyn.id_derivatives, deriver=inspect.getfile(type(dyn)))
+        dyn._predyn_id_derivatives = fun
+    return fun
 
 
 def inner_jacobian(body, nodes, y, p):
@@ -39,7 +54,7 @@ def inner_jacobian(body, nodes, y, p):
     zs, blocks = [], []
     for d in nodes:
         zs.append(d.tau_raw)
-        D = dyn.id_derivatives(d.q, d.qd, d.qdd)
+        D = id_derivatives(dyn)(d.q, d.qd, d.qdd)
         # y of this node: [q_a, qd_a, qdd_a] (the frozen DOFs are constants)
         jac = ca.horzcat(D[0][:, act], D[1][:, act], D[2][:, act])
         if dyn.loads:

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import casadi as ca
 
-__all__ = ["OFF", "cache_root", "compiler_id", "derived_key", "prune", "touch"]
+__all__ = ["OFF", "cache_root", "cached_function", "compiler_id", "derived_key", "prune", "touch"]
 
 FORMAT = 1  # bump when the layout of an entry changes
 OFF = ("", "0", "off", "none", "false", "no")
@@ -113,6 +113,39 @@ def derived_key(source: ca.Function, kind: str, recipe: str, compiler: str, flag
     return h.hexdigest()[:32]
 
 
+def cached_function(name: str, source: ca.Function, build, deriver) -> ca.Function:
+    """The Function `build()` derives from `source`, kept serialised in the cache root as
+    `<name>_<key>.casadi` (key: the source function, the deriving module `deriver`'s text,
+    the CasADi version). For functions that are slow to build in Python and small to keep:
+    the closed-form RNEA derivatives of the 55-DOF model take 1.7-2.5 s of SX operations
+    to build, 8 MB and 0.13 s to load. With the cache off, or when the entry cannot be
+    written or read, `build()` as before (the same function)."""
+    root = cache_root()
+    if root is None:
+        return build()
+    h = hashlib.sha256()
+    for part in (f"predyn-serialized/{FORMAT}", name, source.serialize(), _module_digest(str(deriver)), ca.__version__):
+        h.update(part.encode("utf-8"))
+        h.update(b"\0")
+    path = Path(root) / f"{name}_{h.hexdigest()[:32]}.casadi"
+    if path.is_file():
+        try:
+            out = ca.Function.load(str(path))
+            touch(path)
+            return out
+        except Exception:  # a damaged entry: rebuilt below
+            path.unlink(missing_ok=True)
+    out = build()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        out.save(str(tmp))
+        os.replace(tmp, path)  # atomic: a reader sees the whole entry or none
+    except (OSError, RuntimeError):
+        pass
+    return out
+
+
 def touch(lib):
     """Mark a library as used now (least-recently-used pruning)."""
     try:
@@ -131,7 +164,7 @@ def prune(root, max_mb=None):
         except ValueError:
             max_mb = DEFAULT_MAX_MB
     entries = []
-    for lib in Path(root).glob("*.so"):
+    for lib in [*Path(root).glob("*.so"), *Path(root).glob("*.casadi")]:
         try:
             st = lib.stat()
         except OSError:

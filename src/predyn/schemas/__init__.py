@@ -17,6 +17,8 @@ def load_schema(name):
     return yaml.safe_load(text)
 
 
+_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 def validate(data, schema_name, file, prefix=""):
     """Validate `data` against a schema; raise InputError naming file and field.
 
@@ -122,10 +124,17 @@ def load_yaml_text(text, file="<string>"):
     """Parse YAML text strictly: a duplicate key or a non-finite number (.nan, .inf) is an
     InputError naming file and field."""
     try:
-        dup = _duplicate_key(yaml.compose(text, Loader=yaml.SafeLoader))
-        if dup:
-            raise InputError(file, dup[0], f"a key given once per mapping (given again on line {dup[1]})")
-        data = yaml.safe_load(text)
+        # one parse (libyaml's where PyYAML has it: the model file took 0.5 s in Python),
+        # the node tree checked for duplicate keys, then constructed as safe_load does
+        loader = _SafeLoader(text)
+        try:
+            node = loader.get_single_node()
+            dup = _duplicate_key(node) if node is not None else None
+            if dup:
+                raise InputError(file, dup[0], f"a key given once per mapping (given again on line {dup[1]})")
+            data = loader.construct_document(node) if node is not None else None
+        finally:
+            loader.dispose()
     except yaml.YAMLError as exc:
         raise InputError(file, "<syntax>", f"valid YAML ({exc})") from exc
     hit = _non_finite(data)
