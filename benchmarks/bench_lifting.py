@@ -45,6 +45,11 @@ VARIANTS = {
     "acceptable_obj_1e-5": {"ipopt_optimal": {"acceptable_obj_change_tol": 1.0e-5}},
     "no_perturb_always_cd": {"ipopt_optimal": {"perturb_always_cd": "no"}},
 }
+# the torque limits at every constraint point (the task's default before issue 19's
+# change to the knots: 1270 rows instead of 829)
+_TASK_TERMS = __import__("yaml").safe_load(TASK.read_text())["terms"]
+VARIANTS["torque_limits_everywhere"] = {"terms": [{k: v for k, v in t.items() if k != "grid"} if t["type"] == "joint_torques" and t["mode"] == "path"
+                                                  else t for t in _TASK_TERMS]}
 # AssembledNLP options of a variant the lifting task file does not set: node Hessians by
 # AD of the whole node function (before issue 19) instead of the chain rule through the
 # inverse dynamics
