@@ -104,6 +104,10 @@ VARIANTS = {
     # the knee's 60 deg at the end of initial swing (73 % of the cycle, Ayyappa 1997), where
     # swing-knee flexion peaks, instead of the middle of swing (80 %): u = 2 x 0.73 - 1
     "knee_initial_swing": lambda d: {**d, "terms": [dict(t, at=0.46) if t["type"] == "dof_value" else t for t in d["terms"]]},
+    # the feet closer together: the heels' centres 0.142 m apart, as subject01_walk1's
+    # heel markers in stance (the training trial's geometry; the model's neutral stance has
+    # them 0.176 m apart, at hip width): less sideways sway over the stance foot
+    "step_width_0.14": lambda d: {**d, "gait": {**d["gait"], "step_width_m": 0.142}},
     # a shorter step at the same step time (0.5 m at 1.0 m/s, T = 0.5 s)
     "step_0.5": lambda d: {**d, "gait": {**d["gait"], "step_length_m": 0.5, "speed_m_s": 1.0}},
     # a diagnosis, not a model: the pelvis held to the normal range; the effort by DOF then

@@ -59,6 +59,7 @@ VARIANTS = {
     "frozen_as_bounds": {"frozen_as_bounds": True},
     "lagrangian": {"dynamics": "lagrangian"},
     "compiled": {"transcription": {"compile": "tcc"}},  # Jacobians and Hessians compiled with tcc
+    "virtual_machine": {"transcription": {"compile": "none"}},  # not compiled (the task's default before issue 19's cache)
     # the dynamics' path terms on the constraint grid (3 points per phase, the knots and
     # phase bounds) instead of the quadrature points: the ZMP then leaves the polygon
     # between them
@@ -155,7 +156,8 @@ def main():
     for case in args.cases.split(","):
         for rep in range(args.repeats):
             for variant in args.variants.split(","):  # variants interleaved within a repeat
-                compiled = VARIANTS[variant].get("transcription", {}).get("compile", "none") != "none"
+                task_compile = task.case(case).get("transcription", {}).get("compile", "none")
+                compiled = VARIANTS[variant].get("transcription", {}).get("compile", task_compile) != "none"
                 with tempfile.TemporaryDirectory(prefix="predyn_bench_cache_") as tmp:
                     # compiled variants: a cold build into an empty cache, then a warm one from it
                     for cache in (("cold", "warm") if compiled else ("",)):

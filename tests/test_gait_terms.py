@@ -12,7 +12,7 @@ import pytest
 from predyn.errors import InputError
 from predyn.model import load_model
 from predyn.predict.gait_terms import FreeMoment, PointDistance
-from predyn.predict.catalogue import TERMS, term_schema
+from predyn.predict.catalogue import TERMS, term_from_spec, term_schema
 from predyn.predict.term_base import TermContext
 
 from conftest import REPO
@@ -181,3 +181,19 @@ def test_effort_of_a_joint_group():
     np.testing.assert_allclose((v / norm) ** 2, np.abs(tau[k] / lim[k]) ** 3, rtol=1e-9)
     with pytest.raises(ValueError, match="hip_abduction"):
         JointTorques.from_spec({"type": "joint_torques", "mode": "cost", "normalise": True, "dofs": ["hip_abduction_*"]}, ctx)
+
+
+def test_task_data_is_typed_and_names_what_a_term_lacks():
+    """Terms read the task's data as TaskData fields: a dict of them is converted, an
+    unknown field is an error, and a term that needs data its task kind does not give
+    (a carried box in a walking task) is a ValueError naming the term and the field (the
+    builders turn it into an InputError naming the file and the term's entry)."""
+    from predyn.predict.term_base import TaskData
+
+    model = load_model(REPO / "config" / "models" / "wholebody.yaml")
+    ctx = TermContext(model=model, body=None, params=None, task={"speed_m_s": 1.2}, path="walking.yaml", actuated_names=[])
+    assert isinstance(ctx.task, TaskData) and ctx.task.speed_m_s == 1.2 and ctx.task.box is None and ctx.task.rise == 0.0
+    with pytest.raises(TypeError):
+        TaskData(boxes=1)
+    with pytest.raises(ValueError, match="hand_distance needs the task's box"):
+        term_from_spec({"type": "hand_distance", "mode": "path"}, ctx)

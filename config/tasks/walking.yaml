@@ -70,8 +70,10 @@ loads:
   # parameter load:backpack): behind the chest, 15 cm behind and 5 cm above the origin of
   # the spine3 frame (the sternum marker is 13 cm in front of it)
   - {name: backpack, frame: spine3_rotation, position_m: [-0.15, 0.05, 0.0], mass_lb: 0.0}
-# node functions in CasADi's virtual machine: compiling them with tcc cost 6 s of build for
-# 1 s saved over the 90 iterations (benchmarks/bench_walking.py, variant compiled).
+# node functions in CasADi's virtual machine: compiled with tcc into the persistent cache
+# they cost 7 s of compiling on the first build and save 1.2 s of Hessian evaluations per
+# step solve after it, no wall time beyond the noise (bench_walking.py, variant compiled,
+# cold / warm: 33.3 / 23.9 s against 23.1 s, one process).
 # The terms that read the dynamics (torque limits, ZMP, friction) are held where the cost
 # evaluates them, at 4 Gauss points per knot interval plus the knots and phase ends: with
 # 3 points per phase on the constraint grid the ZMP left the polygon by up to 1 cm between

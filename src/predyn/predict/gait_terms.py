@@ -266,7 +266,7 @@ class FootCop(Term):
 
     @classmethod
     def from_spec(cls, spec, ctx):
-        return cls(**_common(spec), min_margin=float(spec.get("min_margin_m", 0.0)), order=ctx.task["foot_polygons"])
+        return cls(**_common(spec), min_margin=float(spec.get("min_margin_m", 0.0)), order=ctx.task.require("foot_polygons", cls.kind))
 
     def _edges(self, d):
         out = []
@@ -312,7 +312,7 @@ class StairClearance(FootClearance):
     def from_spec(cls, spec, ctx):
         base = FootClearance.from_spec(spec, ctx)
         # the riser: the term's own, else the task's (gait.rise_m)
-        rise = float(spec.get("rise_m", ctx.task.get("rise", 0.0)))
+        rise = float(spec.get("rise_m", ctx.task.rise))
         if rise <= 0.0:
             raise InputError(ctx.path, "terms.stair_clearance.rise_m", "a riser height > 0 (m), here or as gait.rise_m", rise)
         return cls(**_common(spec), min_height=base.min_height, points=base.points, risers=tuple(float(x) for x in spec["risers_x_m"]),

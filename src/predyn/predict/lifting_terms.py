@@ -59,9 +59,9 @@ class HandGrip(Term):
 
     @classmethod
     def from_spec(cls, spec, ctx):
-        box = ctx.task["box"]
+        box = ctx.task.require("box", cls.kind)
         where = spec.get("box_at", spec.get("at", "start"))
-        return cls(**_common(spec), box=box, targets=box.handle_targets(ctx.task["box_positions"][where]),
+        return cls(**_common(spec), box=box, targets=box.handle_targets(ctx.task.require("box_positions", cls.kind)[where]),
                    tolerance=float(spec.get("tolerance_m", 0.0)), fingers=bool(spec.get("fingers_along_handle", False)))
 
     def value(self, nodes):
@@ -93,7 +93,7 @@ class HandDistance(Term):
 
     @classmethod
     def from_spec(cls, spec, ctx):
-        return cls(**_common(spec), box=ctx.task["box"], tolerance=float(spec.get("tolerance_m", 0.001)),
+        return cls(**_common(spec), box=ctx.task.require("box", cls.kind), tolerance=float(spec.get("tolerance_m", 0.001)),
                    max_palm_angle=float(spec.get("max_palm_angle_deg", 30.0)))
 
     def value(self, nodes):
@@ -134,7 +134,7 @@ class Vision(Term):
         lo, hi = float(spec.get("min_angle_deg", 0.0)), float(spec.get("max_angle_deg", 45.0))
         if hi <= lo:
             raise ValueError(f"vision cone: max_angle_deg {hi} must exceed min_angle_deg {lo}")
-        return cls(**_common(spec), box=ctx.task["box"], eye=eye, forward_local=tuple(rot.T @ np.array([1.0, 0.0, 0.0])), angles=(lo, hi))
+        return cls(**_common(spec), box=ctx.task.require("box", cls.kind), eye=eye, forward_local=tuple(rot.T @ np.array([1.0, 0.0, 0.0])), angles=(lo, hi))
 
     def value(self, nodes):
         d = nodes[0]
@@ -188,7 +188,7 @@ class BoxClearance(Term):
             for p in s["points"]:
                 ctx.model.point(p)  # raises with the known names
             spheres.append((s.get("name", "+".join(s["points"])), tuple(s["points"]), float(s["radius_m"]), tuple(s.get("faces", ["rear"]))))
-        return cls(**_common(spec), box=ctx.task["box"], spheres=tuple(spheres), sharpness=float(spec.get("sharpness_per_m", 200.0)),
+        return cls(**_common(spec), box=ctx.task.require("box", cls.kind), spheres=tuple(spheres), sharpness=float(spec.get("sharpness_per_m", 200.0)),
                    min_clearance=float(spec.get("min_clearance_m", 0.0)))
 
     @staticmethod

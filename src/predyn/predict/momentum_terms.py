@@ -56,7 +56,7 @@ class AngularMomentum(Term):
 
     @classmethod
     def from_spec(cls, spec, ctx):
-        speed = spec.get("speed_m_s", (ctx.task or {}).get("speed_m_s"))
+        speed = spec.get("speed_m_s", ctx.task.speed_m_s)
         if speed is None:
             raise InputError(ctx.path, "terms.angular_momentum.speed_m_s", "a speed (m/s) for the normaliser M V H (the task has no gait speed)")
         if spec.get("mode") == "path" and "max_normalised" not in spec:

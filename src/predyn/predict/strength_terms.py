@@ -171,7 +171,7 @@ def dof_strengths(spec, ctx):
     where = ctx.path
     if "surfaces" not in spec:
         raise InputError(where, "surfaces", "the path of the strength stage's fits table (results/strength/fits.parquet)")
-    root = Path((ctx.task or {}).get("root", ".")) if isinstance(ctx.task, dict) else Path(".")
+    root = Path(ctx.task.root)
     fits_path = Path(spec["surfaces"])
     if not fits_path.is_absolute():
         fits_path = root / fits_path

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["COMMON_SCHEMA", "TERMS", "Term", "TermContext", "register"]
+__all__ = ["COMMON_SCHEMA", "TERMS", "TaskData", "Term", "TermContext", "register"]
 
 # kind -> Term subclass, filled by @register as the term modules are imported (read it
 # through predyn.predict.catalogue, which imports them all)
@@ -53,18 +53,53 @@ COMMON_SCHEMA = {
 }
 
 
+@dataclass(frozen=True)
+class TaskData:
+    """The task's own data a term may read (built by the task's builder; None where the
+    task kind has none: a walking task has no box, a lifting task no mirror map).
+
+    mirror: per active DOF (partner's active index, sign, offset in SI) of the step's
+        mirror symmetry; polygon_order: phase -> support-polygon point names in order;
+    foot_polygons: phase -> {side: point names} of each foot's own polygon; targets:
+        point -> (3,) m, the start's foot positions; rise: m, the step's riser (stairs);
+    speed_m_s: the gait's speed; box: the carried box (predyn.predict.carried); box_positions:
+        'start' / 'end' -> the box's pose there; root: the directory task paths are relative to.
+    """
+
+    mirror: tuple | None = None
+    polygon_order: dict | None = None
+    foot_polygons: dict | None = None
+    targets: dict | None = None
+    rise: float = 0.0
+    speed_m_s: float | None = None
+    box: object | None = None
+    box_positions: dict | None = None
+    root: str = "."
+
+    def require(self, name, term):
+        """The field `name`, or a ValueError naming the term that needs it."""
+        value = getattr(self, name)
+        if value is None:
+            raise ValueError(f"term {term} needs the task's {name}, which this kind of task does not give")
+        return value
+
+
 @dataclass
 class TermContext:
-    """What a term's from_spec may read: the model, the task's numbers and where the
-    file is (for errors)."""
+    """What a term's from_spec may read: the model, the task's data (TaskData; a dict
+    of its fields is converted) and where the file is (for errors)."""
 
     model: object
     body: object
     params: object
-    task: dict
+    task: TaskData
     path: str
     actuated_names: list
     torque_limits: np.ndarray | None = None  # (n_actuated,) N m
+
+    def __post_init__(self):
+        if self.task is None or isinstance(self.task, dict):
+            self.task = TaskData(**(self.task or {}))
 
 
 @dataclass

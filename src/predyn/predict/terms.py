@@ -209,7 +209,7 @@ class ZmpSupport(Term):
 
     @classmethod
     def from_spec(cls, spec, ctx):
-        return cls(**_common(spec), min_margin=float(spec.get("min_margin_m", 0.0)), order=ctx.task["polygon_order"],
+        return cls(**_common(spec), min_margin=float(spec.get("min_margin_m", 0.0)), order=ctx.task.require("polygon_order", cls.kind),
                    form=spec.get("form", "zmp"))
 
     def at_switch(self, ending, starting=None):
@@ -356,7 +356,7 @@ class Symmetry(Term):
     def from_spec(cls, spec, ctx):
         kw = _common(spec)
         kw["at"] = kw["at"] or ("start", "end")
-        return cls(**kw, mirror=tuple(ctx.task["mirror"]), accelerations=bool(spec.get("accelerations", False)))
+        return cls(**kw, mirror=tuple(ctx.task.require("mirror", cls.kind)), accelerations=bool(spec.get("accelerations", False)))
 
     def value(self, nodes):
         a, b = nodes

@@ -26,6 +26,7 @@ $defs:
     properties:
       speed_m_s: {type: number, exclusiveMinimum: 0}
       step_length_m: {type: number, exclusiveMinimum: 0}
+      step_width_m: {type: number, exclusiveMinimum: 0, description: "lateral distance between the two heels' centres (m); default: the model's neutral stance"}
       steps: {enum: [1, 2], description: "1: a symmetric step (mirror symmetry); 2: a stride (cyclic, no mirror symmetry)"}
       source: {type: string}
       phases:

@@ -26,7 +26,7 @@ from predyn.predict.carried import CarriedBox
 from predyn.predict.evaluation import Body, Parameters, independent_rows, point_jacobians
 from predyn.predict.catalogue import term_from_spec
 from predyn.predict.solver import ipopt_options, nlp_solver
-from predyn.predict.term_base import TermContext
+from predyn.predict.term_base import TaskData, TermContext
 from predyn.predict.terms import glob_match
 from predyn.schemas import read_yaml, validate
 from predyn.tasks.phases import make_phase, support
@@ -178,8 +178,8 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
     act_names = [names[i] for i in active]
     actuated_names = [names[i] for i in body.actuated]
     tl = per_dof_patterns(data["torque_limits_Nm"], actuated_names, None, "torque_limits_Nm", path)
-    ctx_task = {"polygon_order": {"stance": hull}, "box": box, "box_positions": positions, "root": str(root)}
-    ctx = TermContext(model, body, params, ctx_task, str(path), actuated_names, tl)
+    task_data = TaskData(polygon_order={"stance": hull}, box=box, box_positions=positions, root=str(root))
+    ctx = TermContext(model, body, params, task_data, str(path), actuated_names, tl)
     terms = []
     weights = dict(case.get("weights", {}))
     named = {s.get("name") for s in case["terms"] if s.get("mode") == "cost"}

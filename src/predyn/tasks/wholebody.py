@@ -25,7 +25,7 @@ from predyn.predict.dynamics_split import closed_form_available, inner_jacobian
 from predyn.predict.evaluation import Body, NodeData, Parameters, independent_rows, point_jacobians
 from predyn.predict.solver import ipopt_option_error
 from predyn.predict.catalogue import term_from_spec, term_schema
-from predyn.predict.term_base import TermContext
+from predyn.predict.term_base import TaskData, TermContext
 from predyn.predict.terms import glob_match
 from predyn.schemas import read_yaml, validate
 from predyn.tasks.phases import build_phases, end_instant, mirror_name, phase_names, phase_table, swing_start
@@ -447,13 +447,18 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
             mirror.append((act_names.index(partner), sign, adv.get(n, 0.0)))
     groups = data["contact_groups"]
     heel_x = {s: np.mean([npos[p][0] for p in groups[f"heel_{s}"]]) for s in "lr"}
+    heel_z = {s: np.mean([npos[p][2] for p in groups[f"heel_{s}"]]) for s in "lr"}
+    # step width: each foot moved sideways by half the change from the neutral stance's
+    width0 = abs(heel_z["l"] - heel_z["r"])
+    half = 0.5 * (float(gait["step_width_m"]) - width0) if "step_width_m" in gait else 0.0
+    side_shift = {s: half * np.sign(heel_z[s] - 0.5 * (heel_z["l"] + heel_z["r"])) for s in "lr"}
     start_contacts = phase_table(gait, groups, path)[0]["contacts"]
     targets = {}
     for g in start_contacts:
         side = g[-1]
         shift = -heel_x["l"] if side == "l" else -L - heel_x["r"]
         for p in groups[g]:
-            targets[p] = npos[p] + np.array([shift, 0.0, 0.0])
+            targets[p] = npos[p] + np.array([shift, 0.0, side_shift[side]])
     polygon_order = {}
     for ph in phases:
         if not ph.supports:
@@ -485,9 +490,9 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     # u = 1: the start mirrored (the mirror reverses the orientation); a stride ends as it starts
     foot_polygons["heel_strike"] = dict(foot_polygons[phases[0].name]) if steps == 2 else \
         {("l" if sd == "r" else "r"): [mirror_name(p) for p in reversed(o)] for sd, o in foot_polygons[phases[0].name].items()}
-    ctx_task = {"mirror": mirror, "polygon_order": polygon_order, "targets": targets, "foot_polygons": foot_polygons, "rise": rise,
-                "speed_m_s": gait.get("speed_m_s")}
-    ctx = TermContext(model, body, params, ctx_task, str(path), actuated_names, tl)
+    task_data = TaskData(mirror=tuple(mirror), polygon_order=polygon_order, targets=targets, foot_polygons=foot_polygons, rise=rise,
+                         speed_m_s=gait.get("speed_m_s"), root=str(root))
+    ctx = TermContext(model, body, params, task_data, str(path), actuated_names, tl)
     terms = []
     from predyn.identify.weights import apply_weights_from
 
