@@ -179,7 +179,8 @@ def main():
                               f"cpu {row['cpu_s']:5.1f} s  J {row['objective']:.10g}  ZMP in {row['zmp_inside_share']:.0%}  {row['status']}", flush=True)
     df = pd.DataFrame(rows)
     med = df.groupby(["case", "variant", "cache"], sort=False).median(numeric_only=True).reset_index()
-    base = med[med.variant == "default"].set_index("case")
+    # the baseline: the default variant, warm where it compiles (one row per case)
+    base = med[(med.variant == "default") & (med.cache != "cold")].set_index("case")
     for col in ("wall_s", "cpu_s"):
         med[f"{col[:-2]}_ratio_to_default"] = [v / base[col].get(c, np.nan) for c, v in zip(med["case"], med[col])]
     med["objective_rel_to_default"] = [v / base["objective"].get(c, np.nan) - 1.0 for c, v in zip(med["case"], med["objective"])]

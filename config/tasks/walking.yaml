@@ -71,9 +71,11 @@ loads:
   # the spine3 frame (the sternum marker is 13 cm in front of it)
   - {name: backpack, frame: spine3_rotation, position_m: [-0.15, 0.05, 0.0], mass_lb: 0.0}
 # node functions in CasADi's virtual machine: compiled with tcc into the persistent cache
-# they cost 7 s of compiling on the first build and save 1.2 s of Hessian evaluations per
-# step solve after it, no wall time beyond the noise (bench_walking.py, variant compiled,
-# cold / warm: 33.3 / 23.9 s against 23.1 s, one process).
+# they cost 7 s (the stride: 13 s) of compiling on the first build and save 1.2 s (3 s) of
+# Hessian evaluations per solve after it (bench_walking.py, the task with compile: auto,
+# cold / warm against the virtual machine, one process on a slow afternoon: step 33.3 /
+# 23.9 s against 23.1 s, stride 89.9 / 78.4 s against 105.2 s). A stride study would gain;
+# the default run's single cases do not.
 # The terms that read the dynamics (torque limits, ZMP, friction) are held where the cost
 # evaluates them, at 4 Gauss points per knot interval plus the knots and phase ends: with
 # 3 points per phase on the constraint grid the ZMP left the polygon by up to 1 cm between
