@@ -108,6 +108,12 @@ VARIANTS = {
     # heel markers in stance (the training trial's geometry; the model's neutral stance has
     # them 0.176 m apart, at hip width): less sideways sway over the stance foot
     "step_width_0.14": lambda d: {**d, "gait": {**d["gait"], "step_width_m": 0.142}},
+    # the book's discomfort (sec. 3.7.4, predyn.predict.comfort_terms) over every active
+    # revolute DOF as a cost beside the effort: with G = 1e6 its joint-limit penalties (0
+    # until a joint is within 10 % of its range from a limit, 1 at it) are nearly all of
+    # it; the step's pelvis turns until the stance hip sits at its 32 deg internal-rotation
+    # limit. Two weights (its size against the effort is not known)
+    **{f"discomfort_{w:g}": _with({"type": "discomfort", "mode": "cost", "weight": float(w)}) for w in (0.1, 1)},
     # a shorter step at the same step time (0.5 m at 1.0 m/s, T = 0.5 s)
     "step_0.5": lambda d: {**d, "gait": {**d["gait"], "step_length_m": 0.5, "speed_m_s": 1.0}},
     # a diagnosis, not a model: the pelvis held to the normal range; the effort by DOF then
