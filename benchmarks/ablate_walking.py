@@ -114,6 +114,9 @@ VARIANTS = {
     # it; the step's pelvis turns until the stance hip sits at its 32 deg internal-rotation
     # limit. Two weights (its size against the effort is not known)
     **{f"discomfort_{w:g}": _with({"type": "discomfort", "mode": "cost", "weight": float(w)}) for w in (0.1, 1)},
+    # a diagnosis: the spine's axial rotations frozen, so that the pelvis cannot turn under
+    # a thorax that stays put (the step's spine1 and spine4 sit at their +-13.5 deg limits)
+    "spine_rotation_frozen": lambda d: {**d, "freeze": list(d["freeze"]) + ["spine1_rotation", "spine4_rotation"]},
     # a shorter step at the same step time (0.5 m at 1.0 m/s, T = 0.5 s)
     "step_0.5": lambda d: {**d, "gait": {**d["gait"], "step_length_m": 0.5, "speed_m_s": 1.0}},
     # a diagnosis, not a model: the pelvis held to the normal range; the effort by DOF then
