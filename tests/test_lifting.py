@@ -309,6 +309,14 @@ def test_default_lift_physics_on_the_profile_grid(solved):
     # may dip by a fraction of a millimetre (measured: +0.02 mm at its closest)
     dist, where = clearance(setup, ev)
     assert dist >= -2e-4, where
+    # both feet stay flat on their targets (within the between-knots tolerance, 1 mm, and
+    # round-off): every sole point, not only those whose rows the rank test kept (the left
+    # ball was once 13 cm under the floor, its height's row dropped)
+    (feet,) = [t for t in setup.terms if t.kind == "point_position" and t.grid == "knots"]
+    for k in range(ev["q"].shape[1]):
+        pos = np.asarray(setup.body.dyn.points(ev["q"][:, k], np.zeros(n), np.zeros(n))[0])
+        for p, target in feet.targets.items():
+            assert np.abs(pos[:, names.index(p)] - np.asarray(target)).max() < 1.5e-3, (p, k)
     # the box goes from its start to its end placement
     np.testing.assert_allclose(ev["box_centre"][:, 0], setup.box_positions["start"], atol=1e-3)
     np.testing.assert_allclose(ev["box_centre"][:, -1], setup.box_positions["end"], atol=1e-3)

@@ -70,6 +70,18 @@ class Support:
     frame: int
 
 
+def generic_posture(model, active, sd=0.05, seed=0):
+    """A posture near neutral for rank tests of point rows (n,): the active DOFs moved by
+    N(0, sd) (fixed seed), the frozen ones where the motion holds them. Perturbing a frozen
+    DOF too would test a foot the motion never has: with the ankle's inversion frozen the
+    heel's two corners lie on a line across the foot, and their heights cannot fix its pitch."""
+    q = np.array(model.neutral, float)
+    noise = np.random.default_rng(seed).standard_normal(model.ndof)
+    idx = np.asarray(active, int)
+    q[idx] += sd * noise[idx]
+    return q
+
+
 def point_jacobians(dyn, active, q, points):
     """{point: (3, n_active) d position / d q_active} at the posture q (numeric)."""
     qs = ca.SX.sym("q", dyn.model.ndof)

@@ -23,7 +23,7 @@ from predyn.dynamics import ground
 from predyn.errors import InputError
 from predyn.predict.assembled import AssembledNLP, Layout
 from predyn.predict.carried import CarriedBox
-from predyn.predict.evaluation import Body, Parameters, independent_rows, point_jacobians
+from predyn.predict.evaluation import Body, Parameters, generic_posture, independent_rows, point_jacobians
 from predyn.predict.catalogue import term_from_spec
 from predyn.predict.solver import ipopt_options, nlp_solver
 from predyn.predict.term_base import TaskData, TermContext
@@ -167,11 +167,16 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
     # after 9 iterations at a point from which the optimal stage found a worse optimum
     # (box_9kg: effort 1.50 s, stability 0.0671 m^2 s, dominated by the effort case's
     # 1.42 s, 0.0670; against 1.59 s, 0.0592 from here: measured)
-    q_generic = model.neutral + 0.05 * np.random.default_rng(0).standard_normal(model.ndof)
+    q_generic = generic_posture(model, active)
     jacs = point_jacobians(dyn, active, q_generic, foot_points)
     supports = [support(model, s, [p for p in foot_points if p.endswith("_" + s)]) for s in ("l", "r")]
     phase = make_phase("stance", 0.0, 1.0, supports, jacs)
-    keep = independent_rows({(p, c): jacs[p][c] for p in foot_points for c in (0, 1, 2)})
+    # the heights first (y: they keep each sole flat on the floor, its pitch included),
+    # then the horizontal rows; a row dependent on earlier ones is dropped (the constraint
+    # Jacobian would be singular). In the order point by point, the left heel's two
+    # corners took the rank that the left ball's height needed, and the left sole pitched
+    # its ball 11-14 cm into the floor through every lift (box_9kg: measured)
+    keep = independent_rows({(p, c): jacs[p][c] for c in (1, 0, 2) for p in foot_points})
     per_point_axes = {p: [c for (q, c) in keep if q == p] for p in foot_points}
     hull = _hull_order(targets)
 

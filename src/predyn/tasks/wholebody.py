@@ -22,7 +22,7 @@ from predyn.model import load_model
 from predyn.predict.assembled import AssembledNLP, Layout, NodeGroup
 from predyn.predict.bspline import breakpoints_at
 from predyn.predict.dynamics_split import closed_form_available, inner_jacobian
-from predyn.predict.evaluation import Body, NodeData, Parameters, independent_rows, point_jacobians
+from predyn.predict.evaluation import Body, NodeData, Parameters, generic_posture, independent_rows, point_jacobians
 from predyn.predict.solver import ipopt_option_error
 from predyn.predict.catalogue import term_from_spec, term_schema
 from predyn.predict.term_base import TaskData, TermContext
@@ -418,7 +418,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     # the step's optimum two touch-down rows at u = alpha are dependent, the foot being
     # flat; rank tests at the neutral posture avoid that but ended in worse optima: step
     # J 0.2581 against 0.2510, speed_1.0 0.311 against 0.298: measured.)
-    q_generic = model.neutral + 0.05 * np.random.default_rng(0).standard_normal(model.ndof)
+    q_generic = generic_posture(model, active)
     contact_names = [p.name for p in model.points if p.kind == "contact"]
     jacs = point_jacobians(dyn, active, q_generic, contact_names)
     phases = build_phases(model, data["contact_groups"], gait, path, jacs)
