@@ -14,12 +14,12 @@ model: config/models/wholebody.yaml
 # a lift in the sagittal plane: the toes are held flat with the feet, and the lateral and
 # axial DOFs are held at the neutral posture (the book's lift is symmetric, Figs. 8.10-8.13;
 # with all 53 free, the optimal stage ran out of 800 iterations, 1017 s: measured; again
-# on 2026-12-20 with today's engine, 16 + 800 iterations in 291 s, the objective still
-# creeping down 2e-5 per iteration under Hessian regularisation at every step, the pelvis
-# turned 18 deg with the hips rotated opposite ways. This case's optimum scores 0.806
-# against that iterate's 0.895 on the 53-DOF normalisers; started from it (the lateral DOFs
-# at neutral; its 53-DOF foot-position rows then 8 cm off, a difference of the two builds'
-# foot targets not resolved), 20 feasibility iterations, then 800 optimal again);
+# on 2026-12-21 with the feet held flat (docs/realism.md), 7 + 800 iterations in 452 s, the
+# objective still creeping down 1e-5 per iteration under Hessian regularisation at most
+# steps, the pelvis turned 18 deg and shifted 14 mm, the hips rotated opposite ways
+# (+-19 deg), the arms asymmetric (shoulder rotations 51 deg apart). Before that fix the
+# sagittal optimum scored 0.806 against the 53-DOF iterate's 0.895 on the 53-DOF
+# normalisers: a solve that wanders, not a better asymmetric lift);
 # hip rotation stays free so that the feet can turn out (with hip adduction and ankle
 # inversion free too, 33 DOFs, the optimal stage again ran out of 500 iterations). 29 active DOFs.
 freeze: ["toe_*", pelvis_tz, pelvis_list, pelvis_rotation, "spine*_bending", "spine*_rotation", "neck*_bending", "neck*_rotation",
