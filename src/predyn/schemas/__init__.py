@@ -19,6 +19,7 @@ def load_schema(name):
 
 _SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
+
 def validate(data, schema_name, file, prefix=""):
     """Validate `data` against a schema; raise InputError naming file and field.
 
