@@ -317,6 +317,14 @@ def test_default_lift_physics_on_the_profile_grid(solved):
         pos = np.asarray(setup.body.dyn.points(ev["q"][:, k], np.zeros(n), np.zeros(n))[0])
         for p, target in feet.targets.items():
             assert np.abs(pos[:, names.index(p)] - np.asarray(target)).max() < 1.5e-3, (p, k)
+    # the torque limits, held at the knots, between them too (within 2 %), as the summary
+    # reports it: |tau| / limit from the task file's limits (no passive moments here)
+    jt = next(t for t in setup.terms if t.kind == "joint_torques" and t.mode == "path")
+    ratio = np.abs(ev["tau"][setup.body.actuated]) / np.asarray(jt.limits)[:, None]
+    measures = setup.summary_measures(ev)
+    assert measures["max_torque_limit_ratio"] == pytest.approx(ratio.max())
+    assert measures["max_torque_limit_ratio_dof"] == jt.dof_names[int(np.argmax(ratio.max(axis=1)))]
+    assert measures["max_torque_limit_ratio"] < 1.02
     # the box goes from its start to its end placement
     np.testing.assert_allclose(ev["box_centre"][:, 0], setup.box_positions["start"], atol=1e-3)
     np.testing.assert_allclose(ev["box_centre"][:, -1], setup.box_positions["end"], atol=1e-3)

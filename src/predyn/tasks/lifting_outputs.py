@@ -93,13 +93,13 @@ def summary_measures(setup, ev):
 
     moment = moment_on_grid(setup.box, ev["t"], ev["box_centre"], ev["box_rotation"])
     return {"max_box_moment_Nm": float(np.max(np.linalg.norm(moment, axis=0))), "max_grip_error_m": grip_errors(setup, ev), "min_box_clearance_m": dist, "min_box_clearance_at": where,
-            **zmp_checks(ev),
+            **zmp_checks(ev), **setup.torque_limit_measures(ev),
             "peak_grf_vertical_bw": float(np.max(ev["grf"]["r"][0][1] + ev["grf"]["l"][0][1]) / bw)}
 
 
 SUMMARY_UNITS = {"max_box_moment_Nm": "N m", "box_mass_kg": "kg", "duration_s": "s", "box_start_height_m": "m", "box_end_height_m": "m", "max_grip_error_m": "m",
                  "min_box_clearance_m": "m", "min_box_clearance_at": "", "zmp_inside_share": "", "min_zmp_margin_m": "m",
-                 "peak_grf_vertical_bw": "body weights"}
+                 "peak_grf_vertical_bw": "body weights", "max_torque_limit_ratio": "", "max_torque_limit_ratio_dof": ""}
 
 
 def add_box(setup, ev):

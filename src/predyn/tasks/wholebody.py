@@ -342,14 +342,19 @@ class WholeBodySetup:
         the constraint points only) with its DOF."""
         from predyn.tasks.wholebody_run import gait_checks, zmp_checks
 
-        out = {**zmp_checks(ev), **gait_checks(self, ev)}
-        if "torque_limit" in self.params:
-            act = self.body.actuated
-            # the limits bound the active torques (the net ones less the passive moments)
-            ratio = np.abs(ev["tau_active"][act]) / np.asarray(ev["p"][self.params.slice("torque_limit")])[:, None]
-            k = int(np.argmax(np.max(ratio, axis=1)))
-            out.update(max_torque_limit_ratio=float(ratio.max()), max_torque_limit_ratio_dof=self.model.dof_names[act[k]])
-        return out
+        return {**zmp_checks(ev), **gait_checks(self, ev), **self.torque_limit_measures(ev)}
+
+    def torque_limit_measures(self, ev):
+        """The largest |active torque| / torque limit on the profile grid and its DOF (the
+        limits are held at the constraint points only, the knots where `grid: knots`);
+        {} without torque limits."""
+        if "torque_limit" not in self.params:
+            return {}
+        act = self.body.actuated
+        # the limits bound the active torques (the net ones less the passive moments)
+        ratio = np.abs(ev["tau_active"][act]) / np.asarray(ev["p"][self.params.slice("torque_limit")])[:, None]
+        k = int(np.argmax(np.max(ratio, axis=1)))
+        return {"max_torque_limit_ratio": float(ratio.max()), "max_torque_limit_ratio_dof": self.model.dof_names[act[k]]}
 
     def extra_tables(self, ev):
         """{output name: (DataFrame, units)} written beside the common tables."""
