@@ -84,10 +84,11 @@ terms:
   - {type: joint_torques, mode: cost, normalise: true, name: effort, weight: 0.1}
   - {type: zmp_support, mode: cost, name: stability, weight: 0.9}
   # torque limits at the spline's knots and the lift's ends (`grid: knots`, as walking):
-  # half of the 1270 rows were these at every constraint point, and none binds (largest
-  # |tau| / limit 0.81 on the 201-point grid either way; bench_lifting.py, variant
-  # torque_limits_at_knots: box_9kg 11.9 -> 8.5 s, stability 33 -> 16.5 s in one process,
-  # the same raw effort and stability at the optimum to 0.6 %)
+  # half of the 1270 rows were these at every constraint point (bench_lifting.py, variant
+  # torque_limits_everywhere, one process: box_9kg 11.9 -> 8.5 s, stability 33 -> 16.5 s
+  # before the feet fix; 18.9 -> 18.2 s and 22.4 -> 19.2 s after it). The summary's
+  # max_torque_limit_ratio checks them between the knots: 0.96 (box_9kg), 0.99 (stability)
+  # on the 201-point grid
   - {type: joint_torques, mode: path, grid: knots}
   # the feet: on their targets at the spline's knots, within 1 mm between them (equality
   # rows at every constraint point are nearly dependent: measured, a rank-deficient active
