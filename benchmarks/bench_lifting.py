@@ -20,6 +20,7 @@ from pathlib import Path
 import pandas as pd
 
 from predyn.predict.assembled import AssembledNLP
+from predyn.schemas import read_yaml
 from predyn.tasks.lifting import build_lifting_case, load_lifting_task
 from predyn.tasks.named import named_trajectory
 from predyn.tasks.wholebody_run import cost_scales, solve_stages
@@ -47,7 +48,7 @@ VARIANTS = {
 }
 # the torque limits at every constraint point (the task's default before issue 19's
 # change to the knots: 1270 rows instead of 829)
-_TASK_TERMS = __import__("yaml").safe_load(TASK.read_text())["terms"]
+_TASK_TERMS = read_yaml(TASK)["terms"]
 VARIANTS["torque_limits_everywhere"] = {"terms": [{k: v for k, v in t.items() if k != "grid"} if t["type"] == "joint_torques" and t["mode"] == "path"
                                                   else t for t in _TASK_TERMS]}
 # AssembledNLP options of a variant the lifting task file does not set: node Hessians by
