@@ -136,11 +136,59 @@ def test_compiler_option_is_checked(monkeypatch):
     from predyn.predict import assembled
 
     with pytest.raises(ValueError, match="compiler"):
-        assembled.NativeFunctions("gcc")
+        assembled.NativeFunctions("clang")
     monkeypatch.setattr("shutil.which", lambda name: None)
     assert assembled.NativeFunctions("auto").compiler is None  # falls back to the virtual machine
+    assert assembled.NativeFunctions("gcc").compiler is None
     with pytest.raises(RuntimeError, match="tcc"):
         assembled.NativeFunctions("tcc")
+
+
+@pytest.mark.skipif(__import__("shutil").which("gcc") is None, reason="gcc not on PATH")
+def test_gcc_compiles_the_shared_inverse_dynamics_functions(monkeypatch, tmp_path):
+    """compiler "gcc": the inverse dynamics' Jacobian and Hessian (shared by the split
+    groups) are compiled with gcc -O1 into the persistent cache, the other functions with
+    tcc where it is on PATH; f, g and the assembled derivatives are bit for bit those of
+    the virtual machine; a second build loads every library; with the cache off the shared
+    functions are not compiled."""
+    import json
+    import shutil
+
+    from predyn.predict import assembled
+
+    monkeypatch.setattr(assembled.NativeFunctions, "MIN_INSTRUCTIONS", 0)
+    monkeypatch.setattr(assembled.NativeFunctions, "MIN_NODES", 1)
+    has_tcc = shutil.which("tcc") is not None
+    _, lay, vm = _problem(split=True)
+    vm._hessian()
+    _, _, cold = _problem(split=True, compiler="gcc")
+    cold._hessian()
+    assert cold._native.compiler == ("gcc+tcc" if has_tcc else "gcc") and cold._native.cache_hits == 0
+    used = {p.name.rsplit("_", 1)[0]: json.loads(p.read_text())["compiler"] for p in (tmp_path / "cache" / "node_functions").glob("*.json")}
+    assert {n: c for n, c in used.items() if c == "gcc"} == {"tau_raw_jac": "gcc", "tau_raw_hess": "gcc"}
+    assert len(used) == cold._native.compiled == (2 + 5 if has_tcc else 2)  # tcc: the path's gradient, Jacobians and Hessians
+    _, _, warm = _problem(split=True, compiler="gcc")
+    warm._hessian()
+    assert warm._native.cache_hits == cold._native.compiled and warm._native.derive_s == 0.0
+    rng = np.random.default_rng(4)
+    for _ in range(2):
+        xv, pv = rng.uniform(-1, 1, lay.n_x), rng.uniform(0.5, 2.0, 2)
+        lgv = rng.standard_normal(vm.n_constraints)
+        for nlp in (cold, warm):
+            for name in ("grad_f", "jac_g"):
+                for a, b in zip(vm.derivatives[name](xv, pv), nlp.derivatives[name](xv, pv)):
+                    np.testing.assert_array_equal(np.asarray(ca.densify(b)), np.asarray(ca.densify(a)))
+            np.testing.assert_array_equal(np.asarray(ca.densify(nlp._hessian()(xv, pv, 0.7, lgv))),
+                                          np.asarray(ca.densify(vm._hessian()(xv, pv, 0.7, lgv))))
+    monkeypatch.setenv("PREDYN_CACHE_DIR", "off")
+    _, _, off = _problem(split=True, compiler="gcc")
+    off._hessian()
+    if has_tcc:
+        _, _, off_tcc = _problem(split=True, compiler="tcc")
+        off_tcc._hessian()
+        assert off._native.compiled == off_tcc._native.compiled - 2
+    else:
+        assert off._native.compiled == 0
 
 
 @needs_tcc

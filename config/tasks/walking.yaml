@@ -70,17 +70,17 @@ loads:
   # parameter load:backpack): behind the chest, 15 cm behind and 5 cm above the origin of
   # the spine3 frame (the sternum marker is 13 cm in front of it)
   - {name: backpack, frame: spine3_rotation, position_m: [-0.15, 0.05, 0.0], mass_lb: 0.0}
-# node functions in CasADi's virtual machine: compiled with tcc into the persistent cache
-# they cost 7 s (the stride: 13 s) of compiling on the first build and save 1.2 s (3 s) of
-# Hessian evaluations per solve after it (bench_walking.py, the task with compile: auto,
-# cold / warm against the virtual machine, one process on a slow afternoon: step 33.3 /
-# 23.9 s against 23.1 s, stride 89.9 / 78.4 s against 105.2 s). A stride study would gain;
-# the default run's single cases do not.
+# compile: gcc: the inverse dynamics' Jacobian and Hessian, which every dynamics node shares,
+# compiled with gcc -O1 (the other large node functions with tcc) into the persistent cache
+# (.cache/predyn/node_functions): about 45 s of compiling the first time this body is built,
+# then loaded in milliseconds. The same numbers as the virtual machine (J to the last digit,
+# the same iterations); bench_walking.py, one process, warm / cold / virtual machine: step
+# 9.0 / 57.1 / 12.2 s, stride 27.1 / 75.1 / 36.8 s. Without gcc: the virtual machine.
 # The terms that read the dynamics (torque limits, ZMP, friction) are held where the cost
 # evaluates them, at 4 Gauss points per knot interval plus the knots and phase ends: with
 # 3 points per phase on the constraint grid the ZMP left the polygon by up to 1 cm between
 # them (measured on the 101-point profile grid; 4 Gauss points: inside at every point)
-transcription: {control_points: 8, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: none}
+transcription: {control_points: 8, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: gcc}
 terms:
   - {type: joint_torques, mode: cost, normalise: true}
   # torque limits at the spline's knots and the phase ends (`grid: knots`), not at the 4

@@ -218,7 +218,17 @@ class NativeFunctions:
 
     Libraries go to the persistent node-function cache (predyn.predict.node_cache: keyed by
     the group's own function, so a hit skips deriving the function as well as compiling
-    it), or, with that cache off (PREDYN_CACHE_DIR=off), to a temporary directory."""
+    it), or, with that cache off (PREDYN_CACHE_DIR=off), to a temporary directory.
+
+    compiler "gcc": the inverse dynamics' Jacobian and Hessian (the functions every dynamics
+    node of a body shares: `derived(..., shared=True)`) with gcc -O1 -fno-math-errno into
+    the persistent cache, the other large functions as "auto". gcc's optimised code
+    evaluates the walking body's inverse-dynamics Hessian 15x faster than the virtual
+    machine (0.085 against 1.26 ms per node; tcc: 0.39 ms) with the same numbers, for
+    about 30 s of compiling once per body (-O2: 554 s, and no faster); a group's own
+    Jacobian (64k instructions) compiles in 0.3 s with tcc (3.2x faster than the virtual
+    machine) and 7.8 s with gcc (12x). Without gcc on PATH, or with the persistent cache
+    off, the shared functions stay in the virtual machine."""
 
     # compiling costs about 3 us per instruction (code generation, mostly) and saves about
     # 5 ns per instruction and evaluation: worth it for large functions of groups with
@@ -226,21 +236,28 @@ class NativeFunctions:
     # With the persistent cache the compile is paid once: every large function is compiled
     MIN_INSTRUCTIONS = 20000
     MIN_NODES = 4
-    FLAGS = ()
+    # -O1: -O2 took 554 s for the walking body's Hessian and ran no faster; without
+    # -fno-math-errno every sqrt is a library call (0.140 against 0.085 ms per node).
+    # Neither flag reorders arithmetic (x86-64 has no FMA by default): the same numbers
+    GCC_FLAGS = ("-O1", "-fno-math-errno")
 
     def __init__(self, compiler="none"):
         import shutil
 
-        if compiler not in ("auto", "tcc", "none", None):
-            raise ValueError(f"compiler must be 'auto', 'tcc' or 'none', got {compiler!r}")
+        if compiler not in ("auto", "tcc", "gcc", "none", None):
+            raise ValueError(f"compiler must be 'auto', 'tcc', 'gcc' or 'none', got {compiler!r}")
         found = shutil.which("tcc")
         if compiler == "tcc" and not found:
             raise RuntimeError("compiler 'tcc' requested but not on PATH (Debian package tcc)")
-        self.compiler = "tcc" if compiler in ("auto", "tcc") and found else None
+        # (compiler, flags) of the shared inverse-dynamics functions and of the others
+        tcc = ("tcc", ()) if compiler in ("auto", "tcc", "gcc") and found else None
+        self.toolchains = {True: ("gcc", self.GCC_FLAGS) if compiler == "gcc" and shutil.which("gcc") else tcc, False: tcc}
+        self.compiler = "+".join(dict.fromkeys(t[0] for t in self.toolchains.values() if t)) or None
         self._dir = None
         self._persistent = None
         self.compiled, self.compile_s, self.cache_hits, self.derive_s = 0, 0.0, 0, 0.0
         self._memo = {}
+        self.progress = lambda msg: None
 
     def directory(self):
         if self._dir is None:
@@ -257,35 +274,63 @@ class NativeFunctions:
                 self._dir = Path(self._tmp.name)
         return self._dir
 
-    def derived(self, name, source, build, n_nodes, recipe=""):
+    def derived(self, name, source, build, n_nodes, recipe="", shared=False):
         """The function `build()` derives from the group function `source` (named `name`,
         evaluated at `n_nodes` nodes per call): compiled when it is large (loaded from the
-        persistent cache without calling `build` when an entry exists), else as built."""
+        persistent cache without calling `build` when an entry exists), else as built.
+        shared: a derivative of the inverse dynamics, which every dynamics group uses
+        (what compiler "gcc" compiles with gcc)."""
         import hashlib
 
         memo = (name, recipe, hashlib.sha256(source.serialize().encode()).hexdigest())
         if memo not in self._memo:  # a function shared by groups (the inverse dynamics) once
-            self._memo[memo] = self._derived(name, source, build, n_nodes, recipe)
+            self._memo[memo] = self._derived(name, source, build, n_nodes, recipe, bool(shared))
         return self._memo[memo]
 
-    def _derived(self, name, source, build, n_nodes, recipe):
-        if self.compiler is None:
+    def _derived(self, name, source, build, n_nodes, recipe, shared=False):
+        toolchain = self.toolchains[shared]
+        if toolchain is None:
             return self._build(build)
+        compiler, flags = toolchain
         from predyn.dynamics.compiled import compile_function
-        from predyn.predict.node_cache import derived_key, prune, touch
+        from predyn.predict.node_cache import derived_key
 
         d = self.directory()
         if not self._persistent:  # private directory: compile only what pays back in one run
             fun = self._build(build)
-            if n_nodes < self.MIN_NODES or fun.n_instructions() < self.MIN_INSTRUCTIONS:
-                return fun
+            if compiler != "tcc" or n_nodes < self.MIN_NODES or fun.n_instructions() < self.MIN_INSTRUCTIONS:
+                return fun  # gcc's half minute pays back over several runs only
             t0 = time.perf_counter()
-            out = compile_function(fun, d, compiler=self.compiler, flags=self.FLAGS, key=str(self.compiled))
+            out = compile_function(fun, d, compiler=compiler, flags=flags, key=str(self.compiled))
             self.compiled += 1
             self.compile_s += time.perf_counter() - t0
             return out
-        key = derived_key(source, name, recipe, self.compiler, self.FLAGS, deriver=__file__)
+        key = derived_key(source, name, recipe, compiler, flags, deriver=__file__)
         lib = d / f"{name}_{key}.so"
+        if compiler == "tcc":
+            return self._load_or_compile(name, lib, key, build, compiler, flags)
+        # gcc's half minute: a second process (snakemake -j2) waits for the first's library
+        # instead of compiling its own
+        import fcntl
+
+        try:
+            d.mkdir(parents=True, exist_ok=True)
+            lock = open(d / f"{name}_{key}.lock", "w")
+        except OSError:
+            return self._load_or_compile(name, lib, key, build, compiler, flags)
+        with lock:
+            try:
+                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                self.progress(f"waiting for another process compiling {name} into {d}")
+                fcntl.flock(lock, fcntl.LOCK_EX)
+            return self._load_or_compile(name, lib, key, build, compiler, flags)
+
+    def _load_or_compile(self, name, lib, key, build, compiler, flags):
+        from predyn.dynamics.compiled import compile_function
+        from predyn.predict.node_cache import prune, touch
+
+        d = lib.parent
         if lib.is_file():
             try:
                 out = ca.external(name, str(lib))
@@ -299,8 +344,11 @@ class NativeFunctions:
         if fun.n_instructions() < self.MIN_INSTRUCTIONS:
             return fun
         t0 = time.perf_counter()
+        if compiler != "tcc":
+            self.progress(f"compiling {name} ({fun.n_instructions()} instructions) with {compiler} {' '.join(flags)}:"
+                          f" about 30 s, once (kept in {d})")
         try:
-            out = compile_function(fun, d, compiler=self.compiler, flags=self.FLAGS, key=key)
+            out = compile_function(fun, d, compiler=compiler, flags=flags, key=key)
         except (OSError, RuntimeError):  # an unwritable cache: the virtual machine, same numbers
             return fun
         finally:
@@ -390,6 +438,7 @@ class AssembledNLP:
         self.layout, self.groups, self.n_p = layout, [time_inputs(layout, g) for g in groups], int(n_p)
         self.lbx, self.ubx = np.asarray(lbx, float), np.asarray(ubx, float)
         self.progress = progress or (lambda msg: None)
+        self._native.progress = self.progress
         nx = layout.n_x
         x = ca.MX.sym("x", nx)
         p = ca.MX.sym("p", self.n_p)
@@ -507,7 +556,7 @@ class AssembledNLP:
         if self._closed_form(grp):
             # built once per inverse dynamics (memo by inner); the recipe names the code of
             # the closed form, so that a change of it is a new cache entry
-            return self._native.derived("tau_raw_jac_cf", inner, grp.inner_jac, grp.n, recipe=_closed_form_recipe())
+            return self._native.derived("tau_raw_jac_cf", inner, grp.inner_jac, grp.n, recipe=_closed_form_recipe(), shared=True)
         n_y, n_p = inner.size1_in(0), inner.size1_in(1)
         y, p = ca.SX.sym("y", n_y), ca.SX.sym("p", n_p)
 
@@ -515,7 +564,7 @@ class AssembledNLP:
             zv = inner(y, p)
             return ca.Function("tau_raw_jac", [y, p], [zv, ca.jacobian(zv, y)])
 
-        return self._native.derived("tau_raw_jac", inner, build, grp.n)
+        return self._native.derived("tau_raw_jac", inner, build, grp.n, shared=True)
 
     def _split_jacobian(self, grp, Y, P):
         """Block-diagonal constraint Jacobian dg/dy + dg/dz dz/dy of a split group."""
@@ -559,7 +608,7 @@ class AssembledNLP:
                                [hw[:n_y, :n_y], hw[:n_y, n_y:], hw[n_y:, n_y:], ca.gradient(lag, z)])
 
         fj = self._inner_jacobian(grp)
-        fi = self._native.derived("tau_raw_hess", inner, build_inner_hess, N)
+        fi = self._native.derived("tau_raw_hess", inner, build_inner_hess, N, shared=True)
         fo = self._native.derived(f"{grp.name}_outer_hess", outer, build_outer_hess, N)
         Z, JZ = fj.map(N)(Y, P)
         Hyy, Hyz, Hzz, Gz = fo.map(N)(Y, Z, P, sig, lam)

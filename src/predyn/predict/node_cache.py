@@ -177,7 +177,7 @@ def prune(root, max_mb=None):
     for _, size, lib in sorted(entries):
         if total <= 0.8 * max_mb * 1e6:
             break
-        for path in (lib, lib.with_suffix(".json")):
+        for path in (lib, lib.with_suffix(".json"), lib.with_suffix(".lock")):
             try:
                 path.unlink()
             except OSError:

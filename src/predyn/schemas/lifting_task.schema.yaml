@@ -75,7 +75,7 @@ $defs:
       scaling: {enum: [jacobi, none]}
       dynamic_constraints: {enum: [grid, quadrature]}
       cost_hessian: {enum: [exact, gauss_newton], description: "the objective's Hessian in the optimal stage: exact, or 2 J^T J of its residuals (positive semi-definite)"}
-      compile: {enum: [auto, tcc, none], description: "Jacobians and Hessians of the node groups as compiled code (auto: with tcc when it is on PATH, else not; the same numbers, evaluated 2-3x faster, for about 2 s of compiling per large function; default none)"}
+      compile: {enum: [auto, tcc, gcc, none], description: "Jacobians and Hessians of the node groups as compiled code, the same numbers as the virtual machine's (auto: every large one with tcc when it is on PATH, else none: 2-3x faster, about 2 s of compiling per large function; gcc: only the inverse dynamics' Jacobian and Hessian, which every dynamics node shares, with gcc -O1 into the persistent cache: 15x faster, about 30 s of compiling once per body; default none)"}
   term:
     type: object
     required: [type]
