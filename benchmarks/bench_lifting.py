@@ -33,6 +33,9 @@ VARIANTS = {
     "exact_cost_hessian": {"transcription": {"cost_hessian": "exact"}},
     "dynamics_at_quadrature": {"transcription": {"dynamic_constraints": "quadrature"}},
     "virtual_machine": {"transcription": {"compile": "none"}},  # Jacobians and Hessians not compiled
+    # the inverse dynamics' Jacobian and Hessian with gcc -O1, the rest with tcc (walking's
+    # setting; the first run compiles into the persistent cache)
+    "compile_gcc": {"transcription": {"compile": "gcc"}},
     "hessian_ad": {},  # engine option, ENGINE below
     "mumps_pivtol": {"ipopt": {"mumps_pivtol": 1.0e-8}},  # MUMPS pivot tolerance 1e-8 (IPOPT's default 1e-6)
     # the optimal stage's IPOPT options, one change each (issue 19: fewer iterations)

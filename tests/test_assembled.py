@@ -180,6 +180,17 @@ def test_gcc_compiles_the_shared_inverse_dynamics_functions(monkeypatch, tmp_pat
                     np.testing.assert_array_equal(np.asarray(ca.densify(b)), np.asarray(ca.densify(a)))
             np.testing.assert_array_equal(np.asarray(ca.densify(nlp._hessian()(xv, pv, 0.7, lgv))),
                                           np.asarray(ca.densify(vm._hessian()(xv, pv, 0.7, lgv))))
+    if has_tcc:  # shared functions above gcc's size limit go to tcc, and are found there again
+        monkeypatch.setattr(assembled.NativeFunctions, "GCC_MAX_INSTRUCTIONS", 0)
+        monkeypatch.setenv("PREDYN_CACHE_DIR", str(tmp_path / "big"))
+        for k in range(2):
+            _, _, big = _problem(split=True, compiler="gcc")
+            big._hessian()
+            assert big._native.cache_hits == (big._native.compiled if k else 0)
+        used = {json.loads(p.read_text())["compiler"] for p in (tmp_path / "big" / "node_functions").glob("*.json")}
+        assert used == {"tcc"} and big._native.derive_s == 0.0
+        np.testing.assert_array_equal(np.asarray(ca.densify(big._hessian()(xv, pv, 0.7, lgv))),
+                                      np.asarray(ca.densify(vm._hessian()(xv, pv, 0.7, lgv))))
     monkeypatch.setenv("PREDYN_CACHE_DIR", "off")
     _, _, off = _problem(split=True, compiler="gcc")
     off._hessian()

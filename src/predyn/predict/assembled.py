@@ -240,6 +240,10 @@ class NativeFunctions:
     # -fno-math-errno every sqrt is a library call (0.140 against 0.085 ms per node).
     # Neither flag reorders arithmetic (x86-64 has no FMA by default): the same numbers
     GCC_FLAGS = ("-O1", "-fno-math-errno")
+    # gcc -O1's time grows faster than the function: 28 s for walking's 192k-instruction
+    # Hessian, 575 s for the 53-DOF lift's 684k (with its 281k Jacobian); larger shared
+    # functions go to tcc
+    GCC_MAX_INSTRUCTIONS = 250000
 
     def __init__(self, compiler="none"):
         import shutil
@@ -308,7 +312,12 @@ class NativeFunctions:
         key = derived_key(source, name, recipe, compiler, flags, deriver=__file__)
         lib = d / f"{name}_{key}.so"
         if compiler == "tcc":
-            return self._load_or_compile(name, lib, key, build, compiler, flags)
+            return self._load_or_compile(name, lib, key, build, compiler, flags, source, recipe)
+        fallback = self.toolchains[False]
+        if fallback is not None:  # a shared function too large for gcc, compiled by tcc before
+            key_t = derived_key(source, name, recipe, *fallback, deriver=__file__)
+            if (d / f"{name}_{key_t}.so").is_file():
+                return self._load_or_compile(name, d / f"{name}_{key_t}.so", key_t, build, *fallback, source, recipe)
         # gcc's half minute: a second process (snakemake -j2) waits for the first's library
         # instead of compiling its own
         import fcntl
@@ -317,18 +326,18 @@ class NativeFunctions:
             d.mkdir(parents=True, exist_ok=True)
             lock = open(d / f"{name}_{key}.lock", "w")
         except OSError:
-            return self._load_or_compile(name, lib, key, build, compiler, flags)
+            return self._load_or_compile(name, lib, key, build, compiler, flags, source, recipe)
         with lock:
             try:
                 fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except OSError:
                 self.progress(f"waiting for another process compiling {name} into {d}")
                 fcntl.flock(lock, fcntl.LOCK_EX)
-            return self._load_or_compile(name, lib, key, build, compiler, flags)
+            return self._load_or_compile(name, lib, key, build, compiler, flags, source, recipe)
 
-    def _load_or_compile(self, name, lib, key, build, compiler, flags):
+    def _load_or_compile(self, name, lib, key, build, compiler, flags, source=None, recipe=""):
         from predyn.dynamics.compiled import compile_function
-        from predyn.predict.node_cache import prune, touch
+        from predyn.predict.node_cache import derived_key, prune, touch
 
         d = lib.parent
         if lib.is_file():
@@ -343,6 +352,12 @@ class NativeFunctions:
         fun = self._build(build)
         if fun.n_instructions() < self.MIN_INSTRUCTIONS:
             return fun
+        if compiler != "tcc" and fun.n_instructions() > self.GCC_MAX_INSTRUCTIONS:
+            if self.toolchains[False] is None:
+                return fun
+            compiler, flags = self.toolchains[False]
+            key = derived_key(source, name, recipe, compiler, flags, deriver=__file__)
+            lib = d / f"{name}_{key}.so"
         t0 = time.perf_counter()
         if compiler != "tcc":
             self.progress(f"compiling {name} ({fun.n_instructions()} instructions) with {compiler} {' '.join(flags)}:"
