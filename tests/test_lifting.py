@@ -389,3 +389,21 @@ def test_upright_end_rows_at_neutral_and_with_the_pelvis_tilted(setup):
         q[names.index("pelvis_tilt")] += np.deg2rad(theta)
         rows = np.asarray(f(np.concatenate([q, np.zeros(2 * na)]), setup.p_default)).ravel()
         assert rows == pytest.approx([np.cos(np.deg2rad(theta)) ** 2 - c10] * 2, abs=1e-9)
+
+
+def test_case_add_terms_appends_to_the_task_terms(tmp_path):
+    """A case's add_terms come after the task's terms (box_9kg_3d: the lateral
+    discomfort); a bad added term is an error naming the case's entry."""
+    task = load_lifting_task(TASK)
+    base, three_d = task.cases["box_9kg"]["terms"], task.cases["box_9kg_3d"]["terms"]
+    assert three_d[: len(base)] == base and len(three_d) == len(base) + 1
+    assert three_d[-1]["type"] == "discomfort" and three_d[-1]["name"] == "lateral_discomfort"
+    assert task.cases["box_9kg_3d"]["freeze"] == ["toe_*"]
+    import yaml
+
+    data = yaml.safe_load(TASK.read_text())
+    data["cases"] = [{"name": "bad", "add_terms": [{"type": "discomfort", "mode": "cost", "G": -1.0}]}]
+    bad = tmp_path / "lifting.yaml"
+    bad.write_text(yaml.safe_dump(data))
+    with pytest.raises(InputError, match="cases.0"):
+        load_lifting_task(bad)

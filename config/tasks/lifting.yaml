@@ -163,6 +163,25 @@ cases:
   # w1 = 0 leaves the motion undetermined wherever the ZMP can stay put (a flat objective:
   # measured, 500 iterations without convergence); w1 = 0.01 picks the least effort among them
   - {name: stability, description: "stability only (w1 = 0.01: a tie-break)", weights: {effort: 0.01, stability: 0.99}}
+  # the book's lift in 3-D (issue 19): 53 active DOFs, only the toes held (flat with the
+  # feet, as in every case). Effort and stability alone leave the lateral and axial DOFs
+  # almost free: the optimal stage then ran out of 400 iterations (7 + 400, 77 s compiled),
+  # the objective creeping 1e-5 per iteration while the pelvis turned 14 deg and the hips
+  # rotated +-14 deg for a centred box. The book's discomfort (sec. 3.7, deviation from
+  # the neutral posture over the range; no joint-limit penalties) on those DOFs picks the
+  # most neutral of the nearly equal lifts: at weight 0.01, 7 + 225 iterations (68 s); at
+  # 0.1, 7 + 56 (16 s), the same objective to 1e-4 (0.9141 / 0.9142)
+  - name: box_9kg_3d
+    description: "book Table 8.1 (w1 = 0.1, w2 = 0.9) in 3-D: the lateral and axial DOFs free (53 active), their discomfort as a tie-break"
+    freeze: ["toe_*"]
+    add_terms:
+      - type: discomfort
+        mode: cost
+        name: lateral_discomfort
+        weight: 0.1
+        limit_penalty: false
+        dofs: ["spine*_bending", "spine*_rotation", "neck*_bending", "neck*_rotation", "shoulder_rotation_*", "forearm_*",
+               "wrist_deviation_*", "ankle_inversion_*", "hip_adduction_*", "hip_rotation_*"]
   # the Millard et al. (2017) stoop lifts (trial t169, stoop1 and stoop2; the validation
   # stage compares with them): the subject, the 15 kg box and its measured start and end
   # (python -m predyn.validate.lifting geometry ../shared/data: the mean of the two trials)

@@ -132,6 +132,7 @@ properties:
         duration_s: {type: number, exclusiveMinimum: 0}
         transcription: {$ref: "#/$defs/transcription"}
         terms: {type: array, items: {$ref: "#/$defs/term"}}
+        add_terms: {type: array, items: {$ref: "#/$defs/term"}, description: "terms appended to the task's (or the case's own) terms"}
         initial: {$ref: "#/$defs/initial"}
         ipopt: {type: object}
         ipopt_feasible: {type: object}

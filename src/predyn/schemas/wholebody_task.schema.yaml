@@ -163,6 +163,7 @@ properties:
         transcription: {$ref: "#/$defs/transcription"}
         loads: {type: array, items: {$ref: "#/$defs/load"}}
         terms: {type: array, items: {$ref: "#/$defs/term"}}
+        add_terms: {type: array, items: {$ref: "#/$defs/term"}, description: "terms appended to the task's (or the case's own) terms"}
         initial: {$ref: "#/$defs/initial"}
         ipopt: {type: object}
         ipopt_feasible: {type: object}

@@ -109,8 +109,10 @@ def load_task_cases(path, schema, case_keys):
     for k, c in enumerate(data["cases"]):
         if c["name"] in cases:
             raise InputError(path, f"cases.{k}.name", "a case name used once", c["name"])
-        case = merge_over({key: data[key] for key in case_keys if key in data}, {key: v for key, v in c.items() if key != "name"})
+        case = merge_over({key: data[key] for key in case_keys if key in data}, {key: v for key, v in c.items() if key not in ("name", "add_terms")})
         case["name"] = c["name"]
+        # add_terms: appended to the terms (the task's, or the case's own `terms`)
+        case["terms"] = [*case.get("terms", []), *copy.deepcopy(c.get("add_terms", []))]
         _check_terms(case["terms"], path, f"cases.{k}")
         cases[c["name"]] = case
     task = WholeBodyTask(path, data, cases)
