@@ -8,7 +8,8 @@ mocap stage first; each takes tens of minutes on 2 cores).
 
 Prints a table and writes results/benchmarks/identify.parquet (task, name, n_weights,
 n_inner_solves, n_evaluations, build_s, wall_s, loss_default, loss_identified,
-test_error_default, test_error_identified [deg], weights). loss_*: the RMS against the
+test_error_default, test_error_identified [deg], weights, inner_solve_median_s,
+inner_solve_max_s: the solve time of one inner solve, from the history). loss_*: the RMS against the
 training trials at the default and the identified weights; test_error_*: the same against
 the test trials (never fitted).
 """
@@ -30,7 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 WHOLEBODY_CONFIGS = ("config/identify_walking.yaml", "config/identify_lifting.yaml")
 UNITS = {"task": "", "name": "", "engine": "", "n_weights": "", "n_inner_solves": "", "n_evaluations": "", "build_s": "s",
          "wall_s": "s", "loss_default": "deg", "loss_identified": "deg", "test_error_default": "deg",
-         "test_error_identified": "deg", "weights": "JSON {term: weight}"}
+         "test_error_identified": "deg", "weights": "JSON {term: weight}", "inner_solve_median_s": "s", "inner_solve_max_s": "s"}
 
 
 def entries(wholebody):
@@ -66,6 +67,9 @@ def main(argv=None):
         res = stage.run(entry, files, data_dir=data_dir, mocap_trials=trials, root=ROOT,
                         progress=lambda m, n=entry["name"]: print(f"[bench_identify {n}] {m}", file=sys.stderr, flush=True))
         s = dict(res["summary"])
+        hist = res["history"][0]
+        solve = pd.to_numeric(hist["solve_s"], errors="coerce") if "solve_s" in hist else pd.Series(dtype=float)
+        s["inner_solve_median_s"], s["inner_solve_max_s"] = float(solve.median()), float(solve.max())
         s["weights"] = json.dumps({k: round(v, 6) for k, v in s["weights"].items()})
         rows.append(s)
     df = pd.DataFrame(rows, columns=list(UNITS))
