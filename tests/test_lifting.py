@@ -407,3 +407,41 @@ def test_case_add_terms_appends_to_the_task_terms(tmp_path):
     bad.write_text(yaml.safe_dump(data))
     with pytest.raises(InputError, match="cases.0"):
         load_lifting_task(bad)
+
+
+@pytest.mark.slow
+def test_hand_distance_roll_row_against_numpy_kinematics(setup):
+    """hand_distance's roll row is the hand line's vertical component over its length,
+    from the hand points' numpy positions (predyn.model.anthropometry.point_positions),
+    at random postures; its bounds are +-sin(max_roll_deg); the summary's max_box_roll_deg
+    is the same angle on the grid."""
+    from predyn.model.anthropometry import point_positions
+    from predyn.tasks.lifting_outputs import add_box, summary_measures
+    from predyn.tasks.wholebody_run import evaluate_grid
+
+    term = next(t for t in setup.terms if t.kind == "hand_distance" and t.max_roll is not None)
+    assert term.max_roll == 5.0
+    lo, hi, _ = term.bounds(None)
+    assert (lo[-1], hi[-1]) == pytest.approx((-np.sin(np.deg2rad(5.0)), np.sin(np.deg2rad(5.0))))
+    body, lay = setup.body, setup.layout
+    na = len(body.active)
+    y = ca.SX.sym("y", 3 * na)
+    p = ca.SX.sym("p", setup.params.size)
+    f = ca.Function("f", [y, p], [term.value([NodeData(body, y, p, setup.phases[0])])])
+    rng = np.random.default_rng(7)
+    names = lay.dof_names
+    for _ in range(3):
+        qa = np.array([setup.model.joints[setup.model.joint_index(n)].neutral for n in names]) + 0.3 * rng.standard_normal(na)
+        q = np.array(setup.body.frozen_values, float)
+        q[body.active] = qa
+        pos = point_positions(setup.model, q)
+        line = pos[setup.box.hand_r] - pos[setup.box.hand_l]
+        rows = np.asarray(f(np.concatenate([qa, np.zeros(2 * na)]), setup.p_default)).ravel()
+        assert rows[0] == pytest.approx(np.linalg.norm(line), abs=1e-12)
+        assert rows[-1] == pytest.approx(line[1] / np.linalg.norm(line), abs=1e-12)
+    x = _trajectory(setup)
+    ev = add_box(setup, evaluate_grid(setup, x, setup.p_default, 21))
+    pos = [point_positions(setup.model, ev["q"][:, k]) for k in range(21)]
+    roll = [np.rad2deg(np.arcsin(abs((p_[setup.box.hand_r] - p_[setup.box.hand_l])[1]) / np.linalg.norm(p_[setup.box.hand_r] - p_[setup.box.hand_l])))
+            for p_ in pos]
+    assert summary_measures(setup, ev)["max_box_roll_deg"] == pytest.approx(max(roll), abs=1e-9)

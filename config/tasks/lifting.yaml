@@ -112,8 +112,11 @@ terms:
   # held at the inner knots: at the ends the grip fixes both hands on the handles, and the
   # same distance held there too made the active constraints dependent (measured: 325
   # optimal iterations crawling under Hessian regularisation, against 48 without the term)
-  - {type: hand_distance, mode: path, grid: interior_knots, tolerance_m: 0.0}
-  - {type: hand_distance, mode: path, grid: between_knots, tolerance_m: 0.002}
+  # max_roll_deg: the box carried level, as the grips at both ends hold it (the box turns
+  # with the hand line: without it box_9kg's box rolled by up to 33 deg and yawed 15 deg
+  # mid-lift, one hand 28 cm above the other, for a centred box; a generic 5 deg)
+  - {type: hand_distance, mode: path, grid: interior_knots, tolerance_m: 0.0, max_roll_deg: 5.0}
+  - {type: hand_distance, mode: path, grid: between_knots, tolerance_m: 0.002, max_roll_deg: 5.0}
   - {type: vision, mode: path, max_angle_deg: 50.0}  # the book gives no cone; 50 deg half-angle assumed
   - type: box_clearance
     mode: path
@@ -170,7 +173,9 @@ cases:
   # rotated +-14 deg for a centred box. The book's discomfort (sec. 3.7, deviation from
   # the neutral posture over the range; no joint-limit penalties) on those DOFs picks the
   # most neutral of the nearly equal lifts: at weight 0.01, 7 + 225 iterations (68 s); at
-  # 0.1, 7 + 56 (16 s), the same objective to 1e-4 (0.9141 / 0.9142)
+  # 0.1, 7 + 56 (16 s), the same objective to 1e-4 (0.9141 / 0.9142). With the box carried
+  # level (hand_distance max_roll_deg): 8 + 91 iterations, bench_lifting.py 38.9 s with an
+  # empty compile cache, 18.5 s warm
   - name: box_9kg_3d
     description: "book Table 8.1 (w1 = 0.1, w2 = 0.9) in 3-D: the lateral and axial DOFs free (53 active), their discomfort as a tie-break"
     freeze: ["toe_*"]

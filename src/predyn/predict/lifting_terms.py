@@ -83,30 +83,42 @@ class HandGrip(Term):
 class HandDistance(Term):
     """The grip while carrying: the distance between the hand points (m) equal to the
     box's width within a tolerance, and each palm normal within max_palm_angle_deg of the
-    box's width axis, pointing at the box (rows: the cosines)."""
+    box's width axis, pointing at the box (rows: the cosines). With max_roll_deg, the
+    hand line within that angle of the horizontal (row: its vertical component over its
+    length, the sine of the box's roll): the box turns with the hand line, and without it
+    box_9kg carried the box rolled by up to 33 deg, one hand 28 cm above the other."""
 
     kind = "hand_distance"
-    schema_props = {"tolerance_m": {"type": "number", "minimum": 0}, "max_palm_angle_deg": {"type": "number", "minimum": 0, "maximum": 90}}
+    schema_props = {"tolerance_m": {"type": "number", "minimum": 0}, "max_palm_angle_deg": {"type": "number", "minimum": 0, "maximum": 90},
+                    "max_roll_deg": {"type": "number", "minimum": 0, "maximum": 90}}
     box: object = None
     tolerance: float = 0.0
     max_palm_angle: float = 30.0
+    max_roll: float | None = None
 
     @classmethod
     def from_spec(cls, spec, ctx):
+        roll = spec.get("max_roll_deg")
         return cls(**_common(spec), box=ctx.task.require("box", cls.kind), tolerance=float(spec.get("tolerance_m", 0.001)),
-                   max_palm_angle=float(spec.get("max_palm_angle_deg", 30.0)))
+                   max_palm_angle=float(spec.get("max_palm_angle_deg", 30.0)), max_roll=None if roll is None else float(roll))
 
     def value(self, nodes):
         d = nodes[0]
         _, rot = self.box.pose(d)
         n_r, _ = self.box.hand_axes(d, "r")
         n_l, _ = self.box.hand_axes(d, "l")
-        dist = ca.norm_2(d.position(self.box.hand_r) - d.position(self.box.hand_l))
-        return ca.vertcat(dist, -ca.dot(n_r, rot[:, 2]), ca.dot(n_l, rot[:, 2]))
+        line = d.position(self.box.hand_r) - d.position(self.box.hand_l)
+        dist = ca.norm_2(line)
+        rows = [dist, -ca.dot(n_r, rot[:, 2]), ca.dot(n_l, rot[:, 2])]
+        return ca.vertcat(*rows, *([line[1] / dist] if self.max_roll is not None else []))
 
     def bounds(self, nodes):
         w, c = self.box.width, np.cos(np.deg2rad(self.max_palm_angle))
-        return np.array([w - self.tolerance, c, c]), np.array([w + self.tolerance, 1.0, 1.0]), 1.0
+        lo, hi = [w - self.tolerance, c, c], [w + self.tolerance, 1.0, 1.0]
+        if self.max_roll is not None:
+            sr = np.sin(np.deg2rad(self.max_roll))
+            lo, hi = [*lo, -sr], [*hi, sr]
+        return np.array(lo), np.array(hi), 1.0
 
 
 @register

@@ -92,14 +92,19 @@ def summary_measures(setup, ev):
     from predyn.predict.carried import moment_on_grid
 
     moment = moment_on_grid(setup.box, ev["t"], ev["box_centre"], ev["box_rotation"])
+    width_axis = np.asarray(ev["box_rotation"])[:, :, 2]  # (N, 3): the hand line, right hand from left
     return {"max_box_moment_Nm": float(np.max(np.linalg.norm(moment, axis=0))), "max_grip_error_m": grip_errors(setup, ev), "min_box_clearance_m": dist, "min_box_clearance_at": where,
+            # the box's roll (its width axis against the horizontal) and yaw (against the lateral axis)
+            "max_box_roll_deg": float(np.rad2deg(np.max(np.abs(np.arcsin(np.clip(width_axis[:, 1], -1.0, 1.0)))))),
+            "max_box_yaw_deg": float(np.rad2deg(np.max(np.abs(np.arctan2(width_axis[:, 0], np.abs(width_axis[:, 2])))))),
             **zmp_checks(ev), **setup.torque_limit_measures(ev),
             "peak_grf_vertical_bw": float(np.max(ev["grf"]["r"][0][1] + ev["grf"]["l"][0][1]) / bw)}
 
 
 SUMMARY_UNITS = {"max_box_moment_Nm": "N m", "box_mass_kg": "kg", "duration_s": "s", "box_start_height_m": "m", "box_end_height_m": "m", "max_grip_error_m": "m",
                  "min_box_clearance_m": "m", "min_box_clearance_at": "", "zmp_inside_share": "", "min_zmp_margin_m": "m",
-                 "peak_grf_vertical_bw": "body weights", "max_torque_limit_ratio": "", "max_torque_limit_ratio_dof": ""}
+                 "peak_grf_vertical_bw": "body weights", "max_torque_limit_ratio": "", "max_torque_limit_ratio_dof": "", "max_box_roll_deg": "deg",
+                 "max_box_yaw_deg": "deg"}
 
 
 def add_box(setup, ev):
