@@ -238,3 +238,27 @@ def test_the_symmetric_step_is_a_solution_of_the_stride(step):
     j_step = float(setup.nlp.fg(st["optimal"]["x"], setup.params.pack({"objective_weight": 1.0}))[0])
     j_stride = float(stride.nlp.fg(x, stride.params.pack({"objective_weight": 1.0}))[0])
     assert j_stride == pytest.approx(2 * j_step, rel=1e-6)
+
+
+def test_case_term_options_and_weights(tmp_path):
+    """A walking case's term_options set fields of the task's terms (by type or name) and
+    its weights set named cost terms' weights, as lifting cases do; unknown names are
+    errors naming the case's field."""
+    import yaml
+
+    from predyn.errors import InputError
+
+    data = yaml.safe_load((REPO / "config" / "tasks" / "walking.yaml").read_text())
+    data["terms"][0]["name"] = "effort"
+    data["cases"] = [{"name": "opts", "term_options": {"free_moment": {"max_ratio_m": 0.02}}, "weights": {"effort": 0.5}}]
+    path = tmp_path / "walking.yaml"
+    path.write_text(yaml.safe_dump(data))
+    setup = build_wholebody_case(load_wholebody_task(path), "opts", root=REPO)
+    fm = next(t for t in setup.terms if t.kind == "free_moment")
+    effort = next(t for t in setup.terms if t.name == "effort")
+    assert fm.ratio == pytest.approx(0.02) and effort.weight == pytest.approx(0.5)
+    for bad in ({"term_options": {"no_such_term": {}}}, {"weights": {"no_such_cost": 1.0}}):
+        data["cases"] = [{"name": "bad", **bad}]
+        path.write_text(yaml.safe_dump(data))
+        with pytest.raises(InputError, match="cases.bad." + next(iter(bad))):
+            build_wholebody_case(load_wholebody_task(path), "bad", root=REPO)

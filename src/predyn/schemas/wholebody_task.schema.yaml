@@ -164,6 +164,8 @@ properties:
         loads: {type: array, items: {$ref: "#/$defs/load"}}
         terms: {type: array, items: {$ref: "#/$defs/term"}}
         add_terms: {type: array, items: {$ref: "#/$defs/term"}, description: "terms appended to the task's (or the case's own) terms"}
+        term_options: {type: object, additionalProperties: {type: object}, description: "term type or name -> fields set over the task's terms"}
+        weights: {type: object, additionalProperties: {type: number, minimum: 0}, description: "cost term name -> weight (over the terms' own)"}
         initial: {$ref: "#/$defs/initial"}
         ipopt: {type: object}
         ipopt_feasible: {type: object}

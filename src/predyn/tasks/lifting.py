@@ -30,7 +30,7 @@ from predyn.predict.term_base import TaskData, TermContext
 from predyn.predict.terms import glob_match
 from predyn.schemas import read_yaml, validate
 from predyn.tasks.phases import make_phase, support
-from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, merge_over, case_model, case_passive, load_task_cases, ramped_guess, neutral_points, per_dof_patterns,
+from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, merge_over, case_model, case_passive, case_term_specs, load_task_cases, ramped_guess, neutral_points, per_dof_patterns,
                                     assemble_groups, control_point_bounds)
 
 CASE_KEYS = ("freeze", "body", "box", "feet", "duration_s", "transcription", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal",
@@ -186,26 +186,7 @@ def build_lifting_case(task, case_name, root=".", progress=None, overrides=None,
     task_data = TaskData(polygon_order={"stance": hull}, box=box, box_positions=positions, root=str(root))
     ctx = TermContext(model, body, params, task_data, str(path), actuated_names, tl)
     terms = []
-    weights = dict(case.get("weights", {}))
-    named = {s.get("name") for s in case["terms"] if s.get("mode") == "cost"}
-    if set(weights) - named:
-        raise InputError(path, f"cases.{case['name']}.weights", f"names of cost terms ({sorted(n for n in named if n)})", sorted(set(weights) - named))
-    options = dict(case.get("term_options", {}))
-    known = {s["type"] for s in case["terms"]} | {s.get("name") for s in case["terms"]}
-    if set(options) - known:
-        raise InputError(path, f"cases.{case['name']}.term_options", f"term types or names of the task ({sorted(k for k in known if k)})",
-                         sorted(set(options) - known))
-    from predyn.identify.weights import apply_weights_from
-
-    if case.get("weights_from") and weights:
-        raise InputError(path, f"cases.{case['name']}.weights_from", "either weights or weights_from, not both", sorted(weights))
-    # weights_from: an identified weights table sets the weights of the cost terms it names
-    for k, spec in enumerate(apply_weights_from(case, path, root)):
-        spec = dict(spec)
-        for key in (spec["type"], spec.get("name")):
-            spec.update(options.get(key, {}))
-        if spec.get("mode") == "cost" and spec.get("name") in weights:
-            spec["weight"] = float(weights[spec["name"]])
+    for k, spec in case_term_specs(case, path, root):
         if spec["type"] == "point_position" and spec.get("targets") == "feet":
             spec["targets"] = {p: v.tolist() for p, v in targets.items()}
             spec["per_point_axes"] = per_point_axes

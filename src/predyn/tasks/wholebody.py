@@ -58,7 +58,7 @@ def merge_over(base, over):
 
 
 WALKING_CASE_KEYS = ("gait", "transcription", "loads", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal", "dynamics",
-                     "frozen_as_bounds", "body", "passive_moments", "weights_from", "normalise_objectives")
+                     "frozen_as_bounds", "body", "passive_moments", "weights_from", "normalise_objectives", "weights", "term_options")
 
 
 def case_model(task, case, root):
@@ -118,6 +118,35 @@ def load_task_cases(path, schema, case_keys):
     task = WholeBodyTask(path, data, cases)
     check_task_names(task)
     return task
+
+
+def case_term_specs(case, path, root):
+    """The case's term specs in order, as (k, spec) with k the index in its terms list:
+    the rule-identify weights of `weights_from` set on the cost terms they name, then the
+    case's `term_options` (term type or name -> fields set over the spec) and `weights`
+    (cost-term name -> weight). Unknown names in either, or weights together with
+    weights_from, are InputErrors naming the case's field."""
+    from predyn.identify.weights import apply_weights_from
+
+    where = f"cases.{case['name']}"
+    weights = dict(case.get("weights", {}))
+    named = {s.get("name") for s in case["terms"] if s.get("mode") == "cost"}
+    if set(weights) - named:
+        raise InputError(path, f"{where}.weights", f"names of cost terms ({sorted(n for n in named if n)})", sorted(set(weights) - named))
+    options = dict(case.get("term_options", {}))
+    known = {s["type"] for s in case["terms"]} | {s.get("name") for s in case["terms"]}
+    if set(options) - known:
+        raise InputError(path, f"{where}.term_options", f"term types or names of the task ({sorted(k for k in known if k)})",
+                         sorted(set(options) - known))
+    if case.get("weights_from") and weights:
+        raise InputError(path, f"{where}.weights_from", "either weights or weights_from, not both", sorted(weights))
+    for k, spec in enumerate(apply_weights_from(case, path, root)):
+        spec = dict(spec)
+        for key in (spec["type"], spec.get("name")):
+            spec.update(options.get(key, {}))
+        if spec.get("mode") == "cost" and spec.get("name") in weights:
+            spec["weight"] = float(weights[spec["name"]])
+        yield k, spec
 
 
 def _check_terms(terms, path, where):
@@ -501,11 +530,7 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
                          speed_m_s=gait.get("speed_m_s"), root=str(root))
     ctx = TermContext(model, body, params, task_data, str(path), actuated_names, tl)
     terms = []
-    from predyn.identify.weights import apply_weights_from
-
-    # weights_from: an identified weights table sets the weights of the cost terms it names
-    for k, spec in enumerate(apply_weights_from(case, path, root)):
-        spec = dict(spec)
+    for k, spec in case_term_specs(case, path, root):
         if spec["type"] == "point_position" and spec.get("targets") == "step_start":
             spec["targets"] = {p: v.tolist() for p, v in targets.items()}
             spec.setdefault("axes", ["x", "z"])
