@@ -64,8 +64,12 @@ torque_limits_Nm:
 # walking's transcription with a knot at each phase switch: a cubic's acceleration is
 # linear between knots, and the flight's centre of mass accelerates at exactly -g while
 # the stance before it pushes at 2-3 body weights (with uniform knots the flight shares an
-# interval with the stance: no feasible point found in 400 iterations)
-transcription: {control_points: 12, knots: phases, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: none}
+# interval with the stance: no feasible point found in 400 iterations).
+# compile: gcc as walking (the inverse dynamics' Jacobian and Hessian with gcc -O1, once per
+# body into the persistent cache; stairs has the same body and shares them): 3_m_s in one
+# bench_walking.py process (--task config/tasks/running.yaml) 18.2 s warm, 54.6 s cold,
+# 29.5 s in the virtual machine, the same J and 23 + 169 iterations
+transcription: {control_points: 12, knots: phases, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: gcc}
 terms:
   # the torque limits normalise the effort; they are not path bounds here: they are peak
   # isometric strengths, and running's stance knee and ankle moments (2-3 N m/kg, largely

@@ -64,7 +64,8 @@ torque_limits_Nm:
   "elbow_*": 50.0
   "forearm_*": 20.0
   default: 30.0
-transcription: {control_points: 8, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: none}
+# compile: gcc, the inverse dynamics' derivatives shared with running (the same body)
+transcription: {control_points: 8, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: gcc}
 terms:
   - {type: joint_torques, mode: cost, normalise: true}
   - {type: joint_torques, mode: path}
