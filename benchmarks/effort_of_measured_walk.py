@@ -43,7 +43,9 @@ def pair_name(dof):
 
 def limits_of(case):
     """Active DOF names -> torque limit (N m) of the walking task's case."""
-    setup = build_wholebody_case(str(REPO / "config" / "tasks" / "walking.yaml"), case, root=REPO)
+    # the limits only: nothing compiled (the task's gcc would take 45 s on an empty cache)
+    setup = build_wholebody_case(str(REPO / "config" / "tasks" / "walking.yaml"), case, root=REPO,
+                                 overrides={"transcription": {"compile": "none"}})
     lim = np.asarray(setup.p_default)[setup.body.params.slice("torque_limit")]
     return {setup.model.dof_names[i]: float(lim[k]) for k, i in enumerate(setup.body.actuated)}, setup.body.mass
 

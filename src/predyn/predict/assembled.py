@@ -297,7 +297,6 @@ class NativeFunctions:
             return self._build(build)
         compiler, flags = toolchain
         from predyn.dynamics.compiled import compile_function
-        from predyn.predict.node_cache import derived_key
 
         d = self.directory()
         if not self._persistent:  # private directory: compile only what pays back in one run
@@ -309,15 +308,14 @@ class NativeFunctions:
             self.compiled += 1
             self.compile_s += time.perf_counter() - t0
             return out
-        key = derived_key(source, name, recipe, compiler, flags, deriver=__file__)
-        lib = d / f"{name}_{key}.so"
+        lib, key = self._entry(d, name, source, recipe, toolchain)
         if compiler == "tcc":
             return self._load_or_compile(name, lib, key, build, compiler, flags, source, recipe)
         fallback = self.toolchains[False]
         if fallback is not None:  # a shared function too large for gcc, compiled by tcc before
-            key_t = derived_key(source, name, recipe, *fallback, deriver=__file__)
-            if (d / f"{name}_{key_t}.so").is_file():
-                return self._load_or_compile(name, d / f"{name}_{key_t}.so", key_t, build, *fallback, source, recipe)
+            lib_t, key_t = self._entry(d, name, source, recipe, fallback)
+            if lib_t.is_file():
+                return self._load_or_compile(name, lib_t, key_t, build, *fallback, source, recipe)
         # gcc's half minute: a second process (snakemake -j2) waits for the first's library
         # instead of compiling its own
         import fcntl
@@ -335,9 +333,18 @@ class NativeFunctions:
                 fcntl.flock(lock, fcntl.LOCK_EX)
             return self._load_or_compile(name, lib, key, build, compiler, flags, source, recipe)
 
+    @staticmethod
+    def _entry(d, name, source, recipe, toolchain):
+        """(library path, key) of the persistent cache entry of `name` derived from `source`
+        with `recipe` and built by toolchain (compiler, flags)."""
+        from predyn.predict.node_cache import derived_key
+
+        key = derived_key(source, name, recipe, *toolchain, deriver=__file__)
+        return d / f"{name}_{key}.so", key
+
     def _load_or_compile(self, name, lib, key, build, compiler, flags, source=None, recipe=""):
         from predyn.dynamics.compiled import compile_function
-        from predyn.predict.node_cache import derived_key, prune, touch
+        from predyn.predict.node_cache import prune, touch
 
         d = lib.parent
         if lib.is_file():
@@ -356,8 +363,7 @@ class NativeFunctions:
             if self.toolchains[False] is None:
                 return fun
             compiler, flags = self.toolchains[False]
-            key = derived_key(source, name, recipe, compiler, flags, deriver=__file__)
-            lib = d / f"{name}_{key}.so"
+            lib, key = self._entry(d, name, source, recipe, (compiler, flags))
         t0 = time.perf_counter()
         if compiler != "tcc":
             self.progress(f"compiling {name} ({fun.n_instructions()} instructions) with {compiler} {' '.join(flags)}:"
