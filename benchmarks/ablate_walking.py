@@ -142,6 +142,10 @@ VARIANTS = {
         if t["type"] == "joint_torques" and t.get("mode") == "cost" else t for t in d["terms"]]},
     # the two that each helped, together: head stability (weight 1) at 12 control points
     "head_stability_1_cp12": lambda d: _cp(12)(VARIANTS["head_stability_1"](d)),
+    # the discretisation's convergence (issue 17: determinants at 8/12/16 control points)
+    "cp16": _cp(16),
+    # the strength-normalised effort at 12 control points (the two best single changes)
+    "strength_effort_cp12": lambda d: _cp(12)(VARIANTS["strength_effort"](d)),
     # the weights identified on subject01_walk1 over effort, mechanical energy and head
     # stability (config/identify_walking_physics.yaml; needs its weights.parquet)
     "identified_physics": lambda d: {**_terms(d, add=[

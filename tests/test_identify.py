@@ -188,6 +188,36 @@ def test_weights_from_sets_the_cost_weights_in_the_builder(tmp_path, monkeypatch
     assert "smoothness" in str(err.value) and "walking.yaml" in str(err.value)
 
 
+def test_cost_terms_are_numbered_among_the_unnamed_of_their_kind():
+    """A named group effort beside the task's unnamed effort leaves it `joint_torques`
+    (an identification's candidates name it so); two unnamed ones are numbered."""
+    from types import SimpleNamespace as NS
+
+    import predyn.tasks.wholebody as wb
+
+    class Params:
+        def __init__(self):
+            self.values = {}
+
+        def add(self, name, value):
+            self.values[name] = value
+
+    def term(kind, name=None, weight=1.0, mode="cost"):
+        return NS(kind=kind, name=name, weight=weight, mode=mode)
+
+    terms = [term("joint_torques"), term("joint_torques", mode="path"), term("joint_torques", "effort_hip", 0.2)]
+    params = Params()
+    wb.name_cost_terms(terms, params)
+    assert [t.name for t in terms if t.mode == "cost"] == ["joint_torques", "effort_hip"]
+    assert params.values == {"cost_weight:joint_torques": 1.0, "cost_scale:joint_torques": 1.0,
+                             "cost_weight:effort_hip": 0.2, "cost_scale:effort_hip": 1.0}
+    two = [term("joint_torques"), term("dof_value", "pelvis"), term("joint_torques")]
+    wb.name_cost_terms(two, Params())
+    assert [t.name for t in two] == ["joint_torques_1", "pelvis", "joint_torques_2"]
+    with pytest.raises(ValueError, match="more than once"):
+        wb.name_cost_terms([term("joint_torques"), term("dof_value", "joint_torques")], Params())
+
+
 def test_config_entries_are_checked():
     e = oracle_entry()
     assert spec.check([e], root=REPO)[0][0] == "arm2"

@@ -47,9 +47,23 @@ def test_assembled_engine_equals_mx_engine(task, case):
     assert sa.problem.max_violation(solm.x_flat, solm.p_flat) == pytest.approx(sm.problem.max_violation(solm.x_flat, solm.p_flat), abs=1e-12)
 
 
-def test_torque_variables_stay_on_the_mx_engine():
-    spec = load_task(TASKS / "arm2_lift.yaml")
-    setup = build_case(spec, "lift", root=REPO, overrides={"transcription": {"torque_variables": True, "control_points": 8}})
-    assert isinstance(setup.problem, Problem)
-    with pytest.raises(ValueError, match="torque variables"):
-        NodeProblem(setup.transcription, [], [])
+def test_torque_variables_on_the_assembled_engine_equal_the_mx_build():
+    """Book sec. 5.2's torque control points (free T): the assembled build has the MX
+    build's variables, rows (the dynamics rows first), optimum and profiles, and its
+    torque spline meets the inverse dynamics at the Greville abscissae."""
+    both = _both("arm2_lift.yaml", "lift", control_points=8, torque_variables=True)
+    (sm, solm, rm, pm), (sa, sola, ra, pa) = both["mx"], both["assembled"]
+    assert isinstance(sm.problem, Problem) and isinstance(sa.problem, NodeProblem)
+    assert sa.problem.layout.torque_splines and ra["success"] and rm["success"]
+    n_ctrl = sa.transcription.spline.n_control
+    plain = build_case(load_task(TASKS / "arm2_lift.yaml"), "lift", root=REPO, overrides={"transcription": {"control_points": 8}})
+    assert ra["n_variables"] == plain.problem.n_variables + sa.model.ndof * n_ctrl == rm["n_variables"]
+    assert ra["n_constraints"] == rm["n_constraints"]
+    assert sola.T == pytest.approx(solm.T, rel=1e-7)
+    assert ra["objective"] == pytest.approx(rm["objective"], rel=1e-8)
+    np.testing.assert_allclose(sola.x["Ptau"], solm.x["Ptau"], atol=1e-5 * np.abs(solm.x["Ptau"]).max())
+    for col in ("q", "tau"):
+        np.testing.assert_allclose(pa[col], pm[col], atol=1e-6 * max(np.abs(pm[col]).max(), 1.0), err_msg=col)
+    g = sa.problem.rows[0]
+    vals = sa.problem.values(sola.x_flat, sola.p_flat)
+    assert (g.name, g.n) == ("dynamics", sa.model.ndof * n_ctrl) and np.abs(vals["g"][: g.n]).max() < 1e-7

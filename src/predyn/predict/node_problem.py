@@ -11,10 +11,12 @@ the same variable order, assembled by predyn.predict.assembled.AssembledNLP:
     once      one node: min T, min-max lambda, time-energy's time part, constant
     state / point  one node each at its time
 
-Free final time is the Layout's (T in every node's inputs). The Problem API (solve,
+Free final time is the Layout's (T in every node's inputs). Torque variables (book
+sec. 5.2: torque control points tied to the inverse dynamics by tau - ID(q, qd, qdd) = 0
+at the Greville abscissae) are the Layout's torque splines (the torques in every node's
+inputs; the Transcription's Ptau moved after the auxiliaries). The Problem API (solve,
 values, packing, warm starts) is that of predyn.predict.problem (TranscriptionPacking),
-so the small tasks' runner and writers use either build unchanged. Torque variables
-(book 5.2) are not supported here: build_case keeps the MX Problem for them.
+so the small tasks' runner and writers use either build unchanged.
 """
 
 from __future__ import annotations
@@ -43,20 +45,28 @@ class GroupRows:
 
 
 class _Node:
-    """One node's symbols: q, qd, qdd (n,) in SI, the auxiliaries, the parameters by name."""
+    """One node's symbols: q, qd, qdd (n,) in SI, the auxiliaries, the torque variables
+    (with torque splines), the parameters by name."""
 
     def __init__(self, tr, layout, params):
         n, m = tr.model.ndof, 1
         self.y = ca.SX.sym("y", layout.n_y(m))
         self.p = params.sym
         self.q, self.qd, self.qdd = self.y[:n], self.y[n : 2 * n], self.y[2 * n : 3 * n]
+        naux = len(layout.aux_names)
         aux = {name: self.y[3 * n + k] for k, name in enumerate(layout.aux_names)}
         self.T = aux.get("T", ca.SX(float(layout.duration)))
         self.aux, self.tr, self.params = aux, tr, params
+        self.tau_var = self.y[3 * n + naux : 4 * n + naux] if layout.torque_splines else None
         self._tau = None
 
     @property
     def tau(self):
+        """The torques (n,, N m): the torque variables, else the inverse dynamics."""
+        return self.tau_id if self.tau_var is None else self.tau_var
+
+    @property
+    def tau_id(self):
         """Inverse-dynamics torques (n,) with the task's loads (NLP parameters)."""
         if self._tau is None:
             tr = self.tr
@@ -166,8 +176,6 @@ class NodeProblem(TranscriptionPacking):
 
     def __init__(self, tr, objectives, constraints, options=None, progress=None):
         t0 = time.perf_counter()
-        if tr.Ptau is not None:
-            raise ValueError("NodeProblem: torque variables are not supported (use predyn.predict.problem.Problem)")
         self.tr, self.objectives, self.constraints = tr, list(objectives), list(constraints)
         self.progress = progress or (lambda msg: None)
         self.cache_info = None
@@ -185,12 +193,17 @@ class NodeProblem(TranscriptionPacking):
                 lo = -hi if con.magnitude is not None else np.asarray(con.lower, float)
                 tr.add_parameter("torque_lower", (n, 1), lo, "N m")
                 tr.add_parameter("torque_upper", (n, 1), hi, "N m")
+        # the Layout's order: P, the auxiliaries, the torque control points
+        torque = tr.Ptau is not None
+        if torque:
+            tr.variables.append(tr.variables.pop([v.name for v in tr.variables].index("Ptau")))
         names = [v.name for v in tr.variables]
-        aux = tuple(names[1:])
+        aux = tuple(names[1 : len(names) - torque])
         if set(aux) - {"T", "lambda"}:
-            raise ValueError(f"NodeProblem: variables {aux} beyond P, T, lambda")
+            raise ValueError(f"NodeProblem: variables {aux} beyond P, T, lambda (and Ptau)")
         T0 = float(tr.variable("T").init.item()) if tr.free_time else float(tr.T)
-        self.layout = Layout(tuple(tr.model.dof_names), tr.spline.n_control, T0, aux_names=aux, free_time=tr.free_time)
+        self.layout = Layout(tuple(tr.model.dof_names), tr.spline.n_control, T0, aux_names=aux, free_time=tr.free_time,
+                             torque_splines=torque)
         params = _Params(tr)
         self._params = params
         groups, scales = self._groups(params)
@@ -237,6 +250,12 @@ class NodeProblem(TranscriptionPacking):
                 self.rows.append(GroupRows(name, int(g.numel()) * len(weights)))
 
         tr_defaults = np.concatenate([np.asarray(par.default, float).ravel(order="F") for par in tr.parameters])
+        if lay.torque_splines:
+            # the torque spline tied to the inverse dynamics at the Greville abscissae (as
+            # Transcription.dynamics_rows: one point per torque control point), rows first
+            nd = _Node(tr, lay, params)
+            group("dynamics", tr.spline.greville, nd, [("dynamics", nd.tau_var - nd.tau_id, 0.0, 0.0, ca.DM.ones(model.ndof))],
+                  ca.SX(0), np.zeros(len(tr.spline.greville)))
         # path: the constraint points
         node = _Node(tr, lay, params)
         rows = [r for _, obj in self.objectives for r in _path_rows(obj.inner if isinstance(obj, O.ParameterWeighted) else obj, node, model)]

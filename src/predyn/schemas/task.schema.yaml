@@ -57,7 +57,7 @@ $defs:
       expand: {type: boolean, description: "expand the MX graph to SX before solving"}
       engine:
         enum: [mx, assembled]
-        description: "the NLP build: mx (one MX graph, predict.problem) or assembled (per-node SX functions, predict.node_problem); torque_variables use mx"
+        description: "the NLP build: assembled (default; per-node SX functions, predict.node_problem) or mx (one MX graph, predict.problem: the reference build)"
       torque_variables:
         type: boolean
         description: "torques as B-spline variables tied by tau - ID = 0 at the Greville abscissae (book 5.2)"

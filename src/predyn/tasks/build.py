@@ -89,8 +89,9 @@ def build_case(task, case_name, root=".", progress=None, overrides=None, weight_
     directory the model path is relative to; overrides: dict merged over the case (e.g.
     {"transcription": {...}} for a convergence study); weight_parameters: each term's weight
     an NLP parameter `cost_weight:<type>` (predyn.identify's inner solves). The case's
-    `transcription.engine`: "assembled" builds the assembled per-node NLP
-    (predyn.predict.node_problem; not with torque variables), "mx" (default) the MX one."""
+    `transcription.engine`: "assembled" (default) builds the assembled per-node NLP
+    (predyn.predict.node_problem), "mx" the MX one (the reference build the tests compare
+    it with)."""
     spec = task if hasattr(task, "cases") else load_task(task, root=root)
     case = dict(spec.case(case_name))
     for k, v in (overrides or {}).items():
@@ -142,8 +143,8 @@ def build_case(task, case_name, root=".", progress=None, overrides=None, weight_
     if torque_limits is not None:
         cons.append(C.TorqueLimits(magnitude=tuple(torque_limits)))
     terms = _terms(case, torque_limits, spec.path, weight_parameters)
-    if trc.get("engine", "mx") == "assembled" and tr.Ptau is None:
-        # the assembled per-node NLP (issue 18); torque variables stay on the MX Problem
+    if trc.get("engine", "assembled") == "assembled":
+        # the assembled per-node NLP (issue 18); the MX Problem is the reference build
         problem = NodeProblem(tr, terms, cons, progress=progress)
     else:
         problem = Problem(tr, terms, cons, expand=trc.get("expand", True), progress=progress)

@@ -589,10 +589,14 @@ def name_cost_terms(terms, params):
     the file's weight) and `cost_scale:<name>` (default 1): a weighted sum of objectives
     changes by parameters only (a Pareto study reuses one build)."""
     cost = [t for t in terms if t.mode == "cost"]
-    kinds = [t.kind for t in cost]
-    for k, t in enumerate(cost):
+    # numbered among the unnamed of a kind only: a named term beside it (e.g. a group's
+    # effort) leaves the task's own `joint_torques` its name
+    unnamed = [t.kind for t in cost if t.name is None]
+    seen = []
+    for t in cost:
         if t.name is None:
-            t.name = t.kind if kinds.count(t.kind) == 1 else f"{t.kind}_{kinds[:k].count(t.kind) + 1}"
+            t.name = t.kind if unnamed.count(t.kind) == 1 else f"{t.kind}_{seen.count(t.kind) + 1}"
+            seen.append(t.kind)
     names = [t.name for t in cost]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
