@@ -154,6 +154,14 @@ VARIANTS = {
          "points": ["head_front_r", "head_front_l", "head_back_r", "head_back_l"]}]),
         "cases": [dict(c, weights_from="results/identify/walking/walking_physics_subject01/weights.parquet") if c["name"] == "step" else c
                   for c in d["cases"]]},
+    # the weights identified on subject01_walk1 over the effort and the hip, knee and trunk
+    # efforts (config/identify_walking_groups.yaml; needs its weights.parquet)
+    "identified_groups": lambda d: {**_terms(d, add=[
+        {"type": "joint_torques", "mode": "cost", "normalise": True, "name": n, "dofs": dofs}
+        for n, dofs in (("effort_hip", ["hip_*"]), ("effort_knee", ["knee_*"]), ("effort_trunk", ["spine*", "neck*"]))]),
+        "cases": [dict(c, weights_from="results/identify/walking/walking_groups_subject01/weights.parquet") if c["name"] == "step" else c
+                  for c in d["cases"]]},
+    "identified_groups_cp12": lambda d: _cp(12)(VARIANTS["identified_groups"](d)),
     # the book's mechanical energy (eq. 5.8, |tau qd| of the active torques) and joint
     # accelerations (smoothness) next to the effort, two weights each
     **{f"mechanical_energy_{w:g}": _with({"type": "mechanical_energy", "mode": "cost", "weight": float(w)}) for w in (1, 10)},

@@ -218,6 +218,17 @@ def test_cost_terms_are_numbered_among_the_unnamed_of_their_kind():
         wb.name_cost_terms([term("joint_torques"), term("dof_value", "joint_torques")], Params())
 
 
+def test_weights_from_names_the_terms_as_the_builder_does(tmp_path):
+    """weights_from reaches the unnamed effort beside a named group effort (the names of
+    name_cost_terms above), not only a type used once."""
+    case = {"name": "step", "weights_from": "w.parquet", "terms": [
+        {"type": "joint_torques", "mode": "cost"}, {"type": "joint_torques", "mode": "path"},
+        {"type": "joint_torques", "mode": "cost", "name": "effort_hip", "dofs": ["hip_*"]}]}
+    _weights_file(tmp_path / "w.parquet", {"joint_torques": 0.6, "effort_hip": 0.4})
+    terms = W.apply_weights_from(case, "task.yaml", root=tmp_path)
+    assert [t.get("weight") for t in terms] == [0.6, None, 0.4]
+
+
 def test_config_entries_are_checked():
     e = oracle_entry()
     assert spec.check([e], root=REPO)[0][0] == "arm2"

@@ -79,8 +79,9 @@ def read_weights(path, where=None, field="weights_from"):
 def apply_weights_from(case, path, root="."):
     """The case's term list with the weights of its `weights_from` table (relative to `root`)
     set on the cost terms it names: a term's name is its `name`, else its `type` (the naming
-    of predyn.tasks.wholebody.name_cost_terms for a type used once). A table term that names
-    no cost term of the case is an InputError (task file, field, the names it has)."""
+    of predyn.tasks.wholebody.name_cost_terms for a type that one unnamed cost term has). A
+    table term that names no cost term of the case is an InputError (task file, field, the
+    names it has)."""
     ref = case.get("weights_from")
     terms = [dict(t) for t in case["terms"]]
     if not ref:
@@ -88,10 +89,10 @@ def apply_weights_from(case, path, root="."):
     field = f"cases.{case['name']}.weights_from"
     weights = read_weights(Path(root) / ref, where=path, field=field)
     cost = [t for t in terms if t.get("mode") == "cost"]
-    kinds = [t["type"] for t in cost]
+    unnamed = [t["type"] for t in cost if not t.get("name")]
     names = {}
     for t in cost:
-        n = t.get("name") or (t["type"] if kinds.count(t["type"]) == 1 else None)
+        n = t.get("name") or (t["type"] if unnamed.count(t["type"]) == 1 else None)
         if n is not None:
             names[n] = t
     unknown = sorted(set(weights) - set(names))
