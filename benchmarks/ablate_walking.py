@@ -142,6 +142,14 @@ VARIANTS = {
         if t["type"] == "joint_torques" and t.get("mode") == "cost" else t for t in d["terms"]]},
     # the two that each helped, together: head stability (weight 1) at 12 control points
     "head_stability_1_cp12": lambda d: _cp(12)(VARIANTS["head_stability_1"](d)),
+    # each foot's own ground reaction in double support (phase reaction: free; predyn.tasks.
+    # phases) instead of the book's split of one wrench, which points both feet's forces
+    # the same way (benchmarks/double_support_split.py); with and without the free-moment
+    # bound (with it the optimal stage stalls: docs/realism.md)
+    "free_reaction": lambda d: {**d, "gait": {**d["gait"], "phases": [
+        dict(ph, reaction="free", touch_down="l") if ph["name"] == "double_support" else ph for ph in d["gait"]["phases"]]}},
+    "free_reaction_no_free_moment": lambda d: VARIANTS["free_reaction"](_terms(d, drop=("free_moment",))),
+    "free_reaction_no_free_moment_cp12": lambda d: _cp(12)(VARIANTS["free_reaction_no_free_moment"](d)),
     # the discretisation's convergence (issue 17: determinants at 8/12/16 control points)
     "cp16": _cp(16),
     # the strength-normalised effort at 12 control points (the two best single changes)

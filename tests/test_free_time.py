@@ -134,19 +134,21 @@ def test_node_matrices_equal_the_per_node_construction(free):
 
 
 @pytest.mark.parametrize("free", [False, True])
-def test_torque_splines_in_the_node_inputs(free):
-    """Layout with torque splines (book sec. 5.2): a node's y is q, qd, qdd per time, the
-    auxiliaries, then the torques per time, each the spline of its own control points
-    (q's derivatives in u with a free T, the torques never scaled); pack/unpack invert."""
-    lay = Layout(("a", "b"), 7, 0.6, aux_names=("T", "s"), free_time=free, torque_splines=True)
+def test_extra_splines_in_the_node_inputs(free):
+    """Layout with extra spline channels (torque variables, book sec. 5.2; a double
+    support's reaction): a node's y is q, qd, qdd per time, the auxiliaries, then the
+    channels per time, each the spline of its own control points (q's derivatives in u
+    with a free T, the channels never scaled); pack/unpack invert."""
+    lay = Layout(("a", "b"), 7, 0.6, aux_names=("T", "s"), free_time=free, extra_channels=3)
     rng = np.random.default_rng(5)
-    P, Ptau = rng.normal(size=(2, 7)), rng.normal(size=(2, 7))
-    x = lay.pack({"P": P, "T": 0.6, "s": -0.3, "Ptau": Ptau})
-    assert x.size == lay.n_x == 2 * 2 * 7 + 2
+    P, E = rng.normal(size=(2, 7)), rng.normal(size=(3, 7))
+    x = lay.pack({"P": P, "T": 0.6, "s": -0.3, "E": E})
+    assert x.size == lay.n_x == 2 * 7 + 3 * 7 + 2
     back = lay.unpack(x)
     np.testing.assert_array_equal(back["P"], P)
-    np.testing.assert_array_equal(back["Ptau"], Ptau)
+    np.testing.assert_array_equal(back["E"], E)
     times = np.array([[0.0, 0.31], [0.5, 0.77], [0.9, 1.0]])
+    assert lay.n_y(2) == 2 * (3 * 2 + 3) + 2 and lay.extra_offset(2) == 14
     y = (lay.node_matrices(times) @ x).reshape(len(times), lay.n_y(2))
     T = 1.0 if free else 0.6
     for k, t in enumerate(times):
@@ -154,5 +156,5 @@ def test_torque_splines_in_the_node_inputs(free):
         for j in range(2):
             for d in range(3):
                 np.testing.assert_allclose(y[k, (3 * j + d) * 2 : (3 * j + d + 1) * 2], P @ B[d][j] / T**d, atol=1e-12)
-            np.testing.assert_allclose(y[k, 12 + 2 + 2 * j : 12 + 4 + 2 * j], Ptau @ B[0][j], atol=1e-12)
+            np.testing.assert_allclose(y[k, 14 + 3 * j : 17 + 3 * j], E @ B[0][j], atol=1e-12)
         np.testing.assert_array_equal(y[k, 12:14], [0.6, -0.3])

@@ -54,7 +54,7 @@ def test_torque_variables_on_the_assembled_engine_equal_the_mx_build():
     both = _both("arm2_lift.yaml", "lift", control_points=8, torque_variables=True)
     (sm, solm, rm, pm), (sa, sola, ra, pa) = both["mx"], both["assembled"]
     assert isinstance(sm.problem, Problem) and isinstance(sa.problem, NodeProblem)
-    assert sa.problem.layout.torque_splines and ra["success"] and rm["success"]
+    assert sa.problem.layout.extra_channels == sa.model.ndof and ra["success"] and rm["success"]
     n_ctrl = sa.transcription.spline.n_control
     plain = build_case(load_task(TASKS / "arm2_lift.yaml"), "lift", root=REPO, overrides={"transcription": {"control_points": 8}})
     assert ra["n_variables"] == plain.problem.n_variables + sa.model.ndof * n_ctrl == rm["n_variables"]

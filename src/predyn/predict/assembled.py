@@ -88,11 +88,12 @@ class NodeGroup:
 @dataclass
 class Layout:
     """The NLP variables: control points of the active DOFs (n_a, M) column-major, then
-    auxiliary scalars by name, then (with torque_splines, book sec. 5.2) the torques'
-    control points (n_a, M) column-major; T fixed (s) or, with free_time, the auxiliary
-    "T" (s; `duration` is then its nominal value); `breakpoints`: the spline's inner knots
-    (None: uniform). A node's y: q, qd, qdd per time, the auxiliaries, then (torque
-    splines) the torques per time (N m; not scaled by a free T)."""
+    auxiliary scalars by name, then `extra_channels` more splines' control points
+    (n_e, M) column-major (the torques of book sec. 5.2's torque variables, a double
+    support's reaction split); T fixed (s) or, with free_time, the auxiliary "T" (s;
+    `duration` is then its nominal value); `breakpoints`: the spline's inner knots (None:
+    uniform). A node's y: q, qd, qdd per time, the auxiliaries, then the extra channels'
+    values per time (never scaled by a free T)."""
 
     dof_names: tuple
     n_control: int
@@ -100,7 +101,7 @@ class Layout:
     aux_names: tuple = ()
     breakpoints: tuple | None = None
     free_time: bool = False
-    torque_splines: bool = False
+    extra_channels: int = 0
 
     def __post_init__(self):
         if self.free_time and "T" not in self.aux_names:
@@ -120,10 +121,14 @@ class Layout:
 
     @property
     def n_x(self):
-        return (2 if self.torque_splines else 1) * self.n_active * self.n_control + len(self.aux_names)
+        return (self.n_active + self.extra_channels) * self.n_control + len(self.aux_names)
 
     def n_y(self, m):
-        return (4 if self.torque_splines else 3) * self.n_active * m + len(self.aux_names)
+        return (3 * self.n_active + self.extra_channels) * m + len(self.aux_names)
+
+    def extra_offset(self, m):
+        """Index in a node's y (of m times) of the first extra channel's value."""
+        return 3 * self.n_active * m + len(self.aux_names)
 
     def node_matrix(self, times):
         """Sparse (n_y, n_x) A of one node with the given normalised times (with free time,
@@ -154,14 +159,16 @@ class Layout:
             rows.append(k * n_y + 3 * na * m + a)
             cols.append(na * M + a)
             vals.append(np.ones(N * naux))
-        if self.torque_splines:
+        ne = self.extra_channels
+        if ne:
             B = self.spline.basis(times.ravel(), 0)
             B[np.abs(B) < 1e-15] = 0.0
             r, c = np.nonzero(B)
             k, j = np.divmod(r, m)
-            rows.append(((k * n_y + 3 * na * m + naux + j * na)[:, None] + eye).ravel())
-            cols.append(((na * M + naux + c * na)[:, None] + eye).ravel())
-            vals.append(np.repeat(B[r, c], na))
+            ch = np.arange(ne)
+            rows.append(((k * n_y + 3 * na * m + naux + j * ne)[:, None] + ch).ravel())
+            cols.append(((na * M + naux + c * ne)[:, None] + ch).ravel())
+            vals.append(np.repeat(B[r, c], ne))
         shape = (N * n_y, self.n_x)
         return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=shape)
 
@@ -172,16 +179,16 @@ class Layout:
         out = {"P": x[: na * M].reshape((na, M), order="F")}
         for k, name in enumerate(self.aux_names):
             out[name] = float(x[na * M + k])
-        if self.torque_splines:
-            k = na * M + len(self.aux_names)
-            out["Ptau"] = x[k : k + na * M].reshape((na, M), order="F")
+        if self.extra_channels:
+            k, ne = na * M + len(self.aux_names), self.extra_channels
+            out["E"] = x[k : k + ne * M].reshape((ne, M), order="F")
         return out
 
     def pack(self, named):
         parts = [np.asarray(named["P"], float).reshape(-1, order="F")]
         parts += [np.atleast_1d(float(named[n])) for n in self.aux_names]
-        if self.torque_splines:
-            parts.append(np.asarray(named["Ptau"], float).reshape(-1, order="F"))
+        if self.extra_channels:
+            parts.append(np.asarray(named["E"], float).reshape(-1, order="F"))
         return np.concatenate(parts)
 
 

@@ -66,6 +66,7 @@ def inner_jacobian(body, nodes, y, p):
     m = len(nodes)
     na3 = blocks[0].shape[1]
     rows = []
+    pad = y.numel() - na3 * m  # the Layout's extra channels after the states: z does not depend on them
     for j, b in enumerate(blocks):  # node j's z depends on its own slice of y only
-        rows.append(ca.horzcat(ca.SX(n, na3 * j), b, ca.SX(n, na3 * (m - 1 - j))))
+        rows.append(ca.horzcat(ca.SX(n, na3 * j), b, ca.SX(n, na3 * (m - 1 - j) + pad)))
     return ca.Function("tau_raw_jac", [y, p], [ca.vertcat(*zs), ca.vertcat(*rows)], ["y", "p"], ["z", "dz_dy"], {"cse": True})

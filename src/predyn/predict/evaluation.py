@@ -133,6 +133,15 @@ class Phase:
     contact_rows: tuple = ()  # ((point, height?, velocity components), ...) from rigid_contact_rows
     balance: str = "zmp"
     heights: tuple = ()  # ((side, ground height under that foot (m)), ...); absent: 0
+    # two supports: "split", the book's two-step split of the ground wrench by distance;
+    # "free", each foot's own wrench, the `touch_down` foot's from the Layout's extra
+    # channels (NodeData.foot_wrenches)
+    reaction: str = "split"
+    touch_down: str | None = None  # "l" | "r": the foot that strikes at the phase's start
+
+    @property
+    def free_reaction(self):
+        return self.reaction == "free" and len(self.supports) == 2
 
     @property
     def contact_points(self):
@@ -152,8 +161,11 @@ class Body:
     (predyn.dynamics.passive) that carry part of the joint torques, or None."""
 
     def __init__(self, model, dynamics, active, frozen_values, params, load_names=(), load_models=None, passive=None,
-                 reaction_as_wrench=False):
+                 reaction_as_wrench=False, extra_channels=0):
         self.model, self.dyn = model, dynamics
+        # the Layout's extra spline channels each node sees (a free double support's
+        # touch-down foot wrench: 6), after the states in a node's y
+        self.extra_channels = int(extra_channels)
         # predyn.dynamics.passive.PassiveJointMoments or None: the tissue's share of tau
         self.passive = passive
         self.active = list(active)
@@ -193,10 +205,12 @@ def _virtual(model, i):
 
 class NodeData:
     """Quantities at one node time. y: the node's state slice (3 n_a,) [q_a, qd_a, qdd_a];
-    p: SX (n_p,) parameters; phase: the node's Phase (None outside contact tasks)."""
+    p: SX (n_p,) parameters; phase: the node's Phase (None outside contact tasks); extra:
+    the Layout's extra channels at the node (a free double support's reaction, see
+    foot_wrenches), or None."""
 
-    def __init__(self, body, y, p, phase=None):
-        self.body, self.y, self.p, self.phase = body, y, p, phase
+    def __init__(self, body, y, p, phase=None, extra=None):
+        self.body, self.y, self.p, self.phase, self.extra = body, y, p, phase, extra
         na = len(body.active)
         self.q = body.full(y[0:na])
         self.qd = body.full(y[na : 2 * na], np.zeros(body.model.ndof))
@@ -306,12 +320,32 @@ class NodeData:
         return (sum(p[0] for p in pts) / len(pts), sum(p[2] for p in pts) / len(pts))
 
     @cached_property
+    def foot_wrenches(self):
+        """A free double support's per-foot ground wrenches {side: (F (3,) N, M_0 (3,) N m
+        about the global origin)}: the touch-down foot's from the extra channels (F / body
+        weight, M_0 / (body weight x 1 m)), the other foot's the rest of the ground wrench,
+        so the two together are the wrench the motion needs."""
+        F, M0 = self.wrench
+        if self.extra is None:
+            raise ValueError(f"phase {self.phase.name!r}: reaction free needs the Layout's reaction channels")
+        bw = self.body.mass * self.body.gravity
+        td = self.phase.touch_down
+        other = next(s.side for s in self.phase.supports if s.side != td)
+        Fa, Ma = bw * self.extra[0:3], bw * self.extra[3:6]
+        return {td: (Fa, Ma), other: (F - Fa, M0 - Ma)}
+
+    @cached_property
     def grf(self):
         """Per side 'r'/'l': (force (3,), cop (x, z), free moment m_y) of the node's
-        phase; a side off the ground is absent."""
+        phase; a side off the ground is absent (a free double support: each foot's centre
+        of pressure divides by its F_y, undefined at the switches where it is zero; the
+        terms there read foot_wrenches)."""
         sup = self.phase.supports
         if not sup:  # a flight: no ground reaction
             return {}
+        if self.phase.free_reaction:
+            return {side: (f, (x, z), my) for side, (f, m) in self.foot_wrenches.items()
+                    for x, z, my in [ground.zmp(f, m, self.phase.height(side))]}
         F, _ = self.wrench
         zx, zz, my = self.zmp
         if len(sup) == 1:
@@ -340,6 +374,12 @@ class NodeData:
             F, M0 = self.wrench
             s = self.phase.supports[0]
             return tau + self.body.dyn.wrench_tau(s.frame, ca.DM.zeros(3), F, M0, q=self.q)
+        if self.phase.free_reaction:
+            # each foot's wrench about the origin (no division by a foot's F_y)
+            for s in self.phase.supports:
+                f, m = self.foot_wrenches[s.side]
+                tau = tau + self.body.dyn.wrench_tau(s.frame, ca.DM.zeros(3), f, m, q=self.q)
+            return tau
         for s in self.phase.supports:
             force, cop, my = self.grf[s.side]
             # the reaction on the support's body, as generalized forces (-J^T w)

@@ -17,7 +17,7 @@ from predyn.errors import InputError
 from predyn.predict.term_base import Term, _common, register
 from predyn.predict.terms import FootClearance, JointTorques
 
-__all__ = ["FreeMoment", "PointDistance", "JointMoments", "SegmentInclination", "ball_joint_groups", "Flight", "FootCop", "StairClearance"]
+__all__ = ["FreeMoment", "PointDistance", "JointMoments", "SegmentInclination", "ball_joint_groups", "Flight", "FootCop", "ReactionSwitch", "StairClearance"]
 
 
 def _check_points(ctx, points, kind):
@@ -26,6 +26,9 @@ def _check_points(ctx, points, kind):
     for where, n in points.items():
         if n not in names:
             raise InputError(ctx.path, f"terms.{kind}.{where}", f"a point of model {ctx.model.name}", n)
+
+
+FREE_MOMENT_F0_BW = 0.02  # a free double support's free-moment rows: F_0 / body weight (see FreeMoment.value)
 
 
 @register
@@ -61,6 +64,21 @@ class FreeMoment(Term):
             fy, myfy = F[1], ground.free_moment_times_fy(F, M0)
             bw = d.body.mass * d.body.gravity
             return ca.vertcat(self.ratio * fy * fy / bw - myfy / bw, self.ratio * fy * fy / bw + myfy / bw)
+        if getattr(d.phase, "free_reaction", False):
+            # each foot's own wrench: (c (F_y^2 + F_0^2) -+ m_y F_y) / body weight, finite
+            # where a foot's F_y is zero (the switches of a free double support). F_0 (2 %
+            # of body weight) keeps the rows off zero there: c F_y^2 -+ m_y F_y alone has
+            # a zero gradient at F = 0, where an unloading foot's rows all meet (IPOPT
+            # stalled at 400 iterations); the bound it adds, c F_0^2 / F_y, is 0.15 N m at
+            # F_y = F_0 and falls as F_y grows
+            bw = d.body.mass * d.body.gravity
+            f0 = FREE_MOMENT_F0_BW * bw
+            for s in d.phase.supports:
+                f, m = d.foot_wrenches[s.side]
+                myfy = ground.free_moment_times_fy(f, m)
+                lim = self.ratio * (f[1] * f[1] + f0 * f0)
+                rows += [(lim - myfy) / bw, (lim + myfy) / bw]
+            return ca.vertcat(*rows)
         for s in d.phase.supports:
             f, _, my = d.grf[s.side]
             rows += [self.ratio * f[1] - my, self.ratio * f[1] + my]
@@ -245,6 +263,35 @@ class Flight(Term):
         return ["F_x", "F_y", "F_z", "M_1", "M_2", "M_3"][:n]
 
 
+@dataclass
+class ReactionSwitch(Term):
+    """A free double support's reactions continuous through its switches: at the phase's
+    start the touch-down foot's wrench is zero (heel strike), at its end the other foot's
+    (toe-off); rows F / body weight and M_0 / (body weight x 1 m). Added by the assembly to
+    each phase with `reaction: free` (predyn.tasks.wholebody.assemble_groups), not listed in
+    a task file."""
+
+    needs_dynamics = True
+    needs_support = True
+    kind = "reaction_switch"
+    at_end: bool = False
+
+    def value(self, nodes):
+        d = nodes[0]
+        side = d.phase.touch_down
+        if self.at_end:
+            side = next(s.side for s in d.phase.supports if s.side != side)
+        f, m = d.foot_wrenches[side]
+        bw = d.body.mass * d.body.gravity
+        return ca.vertcat(f, m) / bw
+
+    def bounds(self, nodes):
+        return 0.0, 0.0, nodes[0].body.mass * nodes[0].body.gravity
+
+    def labels(self, n):
+        return ["F_x", "F_y", "F_z", "M_x", "M_y", "M_z"][:n]
+
+
 @register
 @dataclass
 class FootCop(Term):
@@ -279,12 +326,41 @@ class FootCop(Term):
         d = nodes[0]
         xz = lambda n: (d.position(n)[0], d.position(n)[2])  # noqa: E731
         rows = []
+        if getattr(d.phase, "free_reaction", False):
+            # each foot's own wrench (level ground), rows x F_y / body weight: finite where
+            # a foot's F_y is zero
+            bw = d.body.mass * d.body.gravity
+            for s in d.phase.supports:
+                f, m = d.foot_wrenches[s.side]
+                o = self.order[d.phase.name][s.side]
+                if len(o) == 2:
+                    # a foot on two points (a heel line): its centre of pressure on that
+                    # segment, one equality (an equality as two opposite inequalities
+                    # leaves an interior-point method no interior) and its two ends
+                    a, b = xz(o[0]), xz(o[1])
+                    gx, gz = b[0] - a[0], b[1] - a[1]
+                    length = ca.sqrt(gx**2 + gz**2)
+                    fx_c, fz_c = m[2], -m[0]  # F_y x the centre of pressure (x, z)
+                    rows += [ground.edge_moment(f, m, a, b) / bw,
+                             (gx * (fx_c - f[1] * a[0]) + gz * (fz_c - f[1] * a[1])) / length / bw,
+                             (gx * (f[1] * b[0] - fx_c) + gz * (f[1] * b[1] - fz_c)) / length / bw]
+                else:
+                    rows += [(ground.edge_moment(f, m, xz(o[k]), xz(o[(k + 1) % len(o)])) - self.min_margin * f[1]) / bw
+                             for k in range(len(o))]
+            return ca.vertcat(*rows)
         for side, p, q in self._edges(d):
             cx, cz = d.grf[side][1]
             rows.append(ground.edge_margin(cx, cz, xz(p), xz(q)))
         return ca.vertcat(*rows)
 
     def bounds(self, nodes):
+        d = nodes[0]
+        if getattr(d.phase, "free_reaction", False):
+            lb = np.concatenate([[0.0, 0.0, 0.0] if len(self.order[d.phase.name][s.side]) == 2 else
+                                 np.zeros(len(self.order[d.phase.name][s.side])) for s in d.phase.supports])
+            ub = np.concatenate([[0.0, np.inf, np.inf] if len(self.order[d.phase.name][s.side]) == 2 else
+                                 np.full(len(self.order[d.phase.name][s.side]), np.inf) for s in d.phase.supports])
+            return lb, ub, 1.0
         return self.min_margin, np.inf, 1.0
 
 

@@ -13,8 +13,8 @@ the same variable order, assembled by predyn.predict.assembled.AssembledNLP:
 
 Free final time is the Layout's (T in every node's inputs). Torque variables (book
 sec. 5.2: torque control points tied to the inverse dynamics by tau - ID(q, qd, qdd) = 0
-at the Greville abscissae) are the Layout's torque splines (the torques in every node's
-inputs; the Transcription's Ptau moved after the auxiliaries). The Problem API (solve,
+at the Greville abscissae) are splines in the Layout (the torques in every node's
+inputs: the Layout's extra channels; the Transcription's Ptau moved after the auxiliaries). The Problem API (solve,
 values, packing, warm starts) is that of predyn.predict.problem (TranscriptionPacking),
 so the small tasks' runner and writers use either build unchanged.
 """
@@ -57,7 +57,7 @@ class _Node:
         aux = {name: self.y[3 * n + k] for k, name in enumerate(layout.aux_names)}
         self.T = aux.get("T", ca.SX(float(layout.duration)))
         self.aux, self.tr, self.params = aux, tr, params
-        self.tau_var = self.y[3 * n + naux : 4 * n + naux] if layout.torque_splines else None
+        self.tau_var = self.y[3 * n + naux : 4 * n + naux] if layout.extra_channels else None
         self._tau = None
 
     @property
@@ -203,7 +203,7 @@ class NodeProblem(TranscriptionPacking):
             raise ValueError(f"NodeProblem: variables {aux} beyond P, T, lambda (and Ptau)")
         T0 = float(tr.variable("T").init.item()) if tr.free_time else float(tr.T)
         self.layout = Layout(tuple(tr.model.dof_names), tr.spline.n_control, T0, aux_names=aux, free_time=tr.free_time,
-                             torque_splines=torque)
+                             extra_channels=tr.model.ndof if torque else 0)
         params = _Params(tr)
         self._params = params
         groups, scales = self._groups(params)
@@ -250,7 +250,7 @@ class NodeProblem(TranscriptionPacking):
                 self.rows.append(GroupRows(name, int(g.numel()) * len(weights)))
 
         tr_defaults = np.concatenate([np.asarray(par.default, float).ravel(order="F") for par in tr.parameters])
-        if lay.torque_splines:
+        if lay.extra_channels:
             # the torque spline tied to the inverse dynamics at the Greville abscissae (as
             # Transcription.dynamics_rows: one point per torque control point), rows first
             nd = _Node(tr, lay, params)

@@ -249,7 +249,10 @@ class ZmpSupport(Term):
         if self.form == "force":  # rows (margin - min_margin) F_y / body weight (m)
             return (0.0, np.inf, 1.0) if not self.switch else (0.0, np.where(np.array([e for _, e in self.switch_rows()]), 0.0, np.inf), 1.0)
         if not self.switch:
-            return self.min_margin, np.inf, 1.0
+            # a free double support: each foot's centre of pressure in its own foot
+            # (foot_cop) is the balance condition; the ZMP, their weighted mean, reaches
+            # the heel edge as the trailing foot unloads to zero at toe-off
+            return (0.0 if getattr(nodes[0].phase, "free_reaction", False) else self.min_margin), np.inf, 1.0
         eq = np.array([e for _, e in self.switch_rows()])
         return np.zeros(eq.size), np.where(eq, 0.0, np.inf), 1.0
 

@@ -42,6 +42,8 @@ $defs:
             duration: {type: number, exclusiveMinimum: 0, maximum: 1, description: "fraction of the step"}
             contacts: {type: array, items: {type: string}, description: "contact groups on the ground; empty: a flight"}
             balance: {enum: [zmp, flight], description: "zmp (default with contacts): the ZMP terms hold; flight (no contacts): no ground reaction"}
+            reaction: {enum: [split, free], description: "a double support's ground reactions: split (default), the book's split of one wrench by distance; free, each foot's own wrench (NLP variables), continuous through the switches"}
+            touch_down: {enum: [l, r], description: "with reaction free: the foot that strikes at the phase's start"}
             heights_m:
               type: object
               additionalProperties: false

@@ -21,6 +21,9 @@ def map_named(setup, named):
     missing = [n for n in lay.aux_names if n not in named]
     if missing:
         raise ValueError(f"warm start: auxiliary variables {missing} missing")
+    if lay.extra_channels and "E" not in named:
+        # a start without the reaction channels (a build with the book's split): zero
+        named = {**named, "E": np.zeros((lay.extra_channels, lay.n_control))}
     return lay.pack(named)
 
 

@@ -19,6 +19,12 @@ The step ends (u = 1) at the mirror of its first phase's contact (`end: mirrored
 other foot strikes as the first one did at u = 0), and a stride (`steps: 2`) is the step
 followed by itself with the sides swapped, ending as it started (cyclic).
 
+`reaction: free` with `touch_down: l` on a double support: each foot carries its own ground
+wrench (the touch-down foot's are NLP variables, zero at the phase's start; the other foot's
+the rest, zero at its end: the reactions continuous through heel strike and toe-off), in
+place of the book's split of one wrench by distance (`reaction: split`, the default), which
+gives both feet forces in the same direction (docs/realism.md, "double support").
+
 `heights_m: {l: 0.18, r: 0.0}` on a phase gives the ground height under each foot (a
 stair's treads; default 0; `rise` for gait.rise_m); with `gait.rise_m` the step ends one rise higher (the mirror
 of the start, raised).
@@ -66,15 +72,20 @@ def mirror_support(model, sup):
     return support(model, "l" if sup.side == "r" else "r", [mirror_name(p) for p in sup.points])
 
 
-def make_phase(name, u0, u1, supports, jacobians, balance=None, heights=None):
+def make_phase(name, u0, u1, supports, jacobians, balance=None, heights=None, reaction="split", touch_down=None):
     """A Phase with the non-redundant contact rows of its supports' points
     (jacobians: {point: (3, n_active)} at a generic posture); heights: {side: ground
-    height under that foot (m)}, only the nonzero ones kept."""
+    height under that foot (m)}, only the nonzero ones kept; reaction, touch_down: a
+    double support's split (see the module's docstring)."""
     pts = [p for sp_ in supports for p in sp_.points]
     rows = rigid_contact_rows(jacobians, pts)
     balance = balance or ("zmp" if supports else "flight")
     hs = tuple(sorted((k, float(v)) for k, v in (heights or {}).items() if float(v) != 0.0))
-    return Phase(name, u0, u1, tuple(supports), tuple((p, *rows[p]) for p in pts), balance, hs)
+    return Phase(name, u0, u1, tuple(supports), tuple((p, *rows[p]) for p in pts), balance, hs, reaction, touch_down)
+
+
+def _other(side):
+    return None if side is None else ("l" if side == "r" else "r")
 
 
 def _mirrored_heights(phase, rise):
@@ -114,9 +125,16 @@ def phase_table(gait, groups, path, field="gait"):
         balance = ph.get("balance", "zmp" if contacts else "flight")
         if balance not in BALANCE or (balance == "flight") != (not contacts):
             raise InputError(path, f"{where}.balance", "zmp for a phase with contacts, flight for one without", balance)
+        reaction, touch_down = ph.get("reaction", "split"), ph.get("touch_down")
+        sides = {g[-1] for g in contacts}
+        if reaction not in ("split", "free"):
+            raise InputError(path, f"{where}.reaction", "split (the book's two-step split) or free (each foot's own wrench)", reaction)
+        if reaction == "free" and (sides != {"l", "r"} or touch_down not in ("l", "r")):
+            raise InputError(path, f"{where}.touch_down", "with reaction: free, a double support (contacts of both feet) and "
+                             "the foot that strikes at its start (l or r)", touch_down)
         end = round(u + float(dur), 12)
         out.append({"name": name, "start": u, "end": end, "contacts": list(contacts), "balance": balance,
-                    "heights": {k: float(v) for k, v in heights.items()}})
+                    "heights": {k: float(v) for k, v in heights.items()}, "reaction": reaction, "touch_down": touch_down})
         u = end
     if abs(u - 1.0) > 1e-9:
         raise InputError(path, f"{field}.phases", "durations that sum to 1 (fractions of the step)", round(u, 9))
@@ -142,14 +160,15 @@ def build_phases(model, groups, gait, path, jacobians):
             pts = [p for g in ph["contacts"] if g.endswith("_" + side) for p in groups[g]]
             if pts:
                 sups.append(support(model, side, pts))
-        out.append(make_phase(ph["name"], ph["start"], ph["end"], sups, jacobians, ph["balance"], ph["heights"]))
+        out.append(make_phase(ph["name"], ph["start"], ph["end"], sups, jacobians, ph["balance"], ph["heights"], ph["reaction"],
+                              ph["touch_down"]))
     rise = float(gait.get("rise_m", 0.0))
     if int(gait.get("steps", 1)) == 2:
         # a stride: the step on [0, 1/2], then the same step with the sides swapped
         first = [dataclasses.replace(ph, start=round(ph.start / 2, 12), end=round(ph.end / 2, 12)) for ph in out]
         second = [make_phase(f"{ph.name}_2", round(0.5 + ph.start / 2, 12), round(0.5 + ph.end / 2, 12),
                              [mirror_support(model, sp_) for sp_ in ph.supports], jacobians, ph.balance,
-                             _mirrored_heights(ph, rise)) for ph in out]
+                             _mirrored_heights(ph, rise), ph.reaction, _other(ph.touch_down)) for ph in out]
         out = first + second
     return out
 
@@ -164,7 +183,7 @@ def end_instant(model, phases, jacobians, rise=0.0):
         return dataclasses.replace(first, name="heel_strike", start=1.0, end=1.0,
                                    heights=tuple((k, v + 2 * rise) for k, v in first.heights))
     return make_phase("heel_strike", 1.0, 1.0, [mirror_support(model, sp_) for sp_ in first.supports], jacobians, first.balance,
-                      _mirrored_heights(first, rise))
+                      _mirrored_heights(first, rise), first.reaction, _other(first.touch_down))
 
 
 def swing_start(phases, side):

@@ -23,6 +23,7 @@ from predyn.predict.assembled import AssembledNLP, Layout, NodeGroup
 from predyn.predict.bspline import breakpoints_at
 from predyn.predict.dynamics_split import closed_form_available, inner_jacobian
 from predyn.predict.evaluation import Body, NodeData, Parameters, generic_posture, independent_rows, point_jacobians
+from predyn.predict.gait_terms import ReactionSwitch
 from predyn.predict.solver import ipopt_option_error
 from predyn.predict.catalogue import term_from_spec, term_schema
 from predyn.predict.term_base import TaskData, TermContext
@@ -459,8 +460,10 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     jacs = point_jacobians(dyn, active, q_generic, contact_names)
     phases = build_phases(model, data["contact_groups"], gait, path, jacs)
     # with a flight, stance starts and ends at F_y = 0: the foot's reaction as a wrench
+    # a free double support: the touch-down foot's wrench (6 channels) in every node's inputs
+    n_extra = REACTION_CHANNELS if any(ph.free_reaction for ph in phases) else 0
     body = Body(model, dyn, active, model.neutral, params, load_names, passive=passive,
-                reaction_as_wrench=any(not ph.supports for ph in phases))
+                reaction_as_wrench=any(not ph.supports for ph in phases), extra_channels=n_extra)
     act_names = [names[i] for i in active]
     actuated_names = [names[i] for i in body.actuated]
     tl = per_dof_patterns(data["torque_limits_Nm"], actuated_names, None, "torque_limits_Nm", path) if "torque_limits_Nm" in data else None
@@ -554,15 +557,21 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
     if any(not ph.supports for ph in phases) and not any(t.kind == "flight" for t in terms):
         # physics, not a choice: without contact nothing but gravity acts on the body
         terms.append(term_from_spec({"type": "flight", "mode": "path"}, ctx))
+    free = [ph.name for ph in phases if ph.free_reaction]
+    if free and not any(t.kind == "foot_cop" for t in terms):
+        # physics too: each foot's own reaction acts inside that foot's contact
+        terms.append(term_from_spec({"type": "foot_cop", "mode": "path", "phases": free}, ctx))
     trc = case["transcription"]
     n_cp = int(trc["control_points"])
     # knots: uniform, or with a knot at every phase switch (a flight's ballistic centre of
     # mass needs its own knot interval: a cubic's acceleration is linear between knots)
     inner = breakpoints_at([ph.start for ph in phases[1:]], n_cp - 3) if trc.get("knots", "uniform") == "phases" else None
-    layout = Layout(tuple(act_names), n_cp, T, breakpoints=inner)
+    layout = Layout(tuple(act_names), n_cp, T, breakpoints=inner, extra_channels=n_extra)
     groups_out = assemble_groups(body, layout, phases, terms, trc, params, closed_end=False, end_phase="heel_strike")
 
     lbx, ubx = control_point_bounds(model, active, frozen, layout)
+    if n_extra:
+        lbx, ubx = reaction_channel_bounds(layout, phases, lbx, ubx)
     opts = {f"ipopt.{k}": v for k, v in case.get("ipopt", {}).items()}
     nlp = AssembledNLP(layout, groups_out, params.size, lbx, ubx, options=opts, progress=progress,
                        compiler=trc.get("compile", "none"), hessian=trc.get("hessian", "split"),
@@ -572,6 +581,22 @@ def build_wholebody_case(task, case_name, root=".", progress=None, overrides=Non
                            params.pack(), 0.0, None if data_dir is None else Path(data_dir))
     setup.build_s = time.perf_counter() - t_build
     return setup
+
+
+PER_FOOT_TERMS = ("foot_cop", "friction", "free_moment")  # rows on each foot's own reaction
+REACTION_CHANNELS = 6  # a free double support's touch-down foot: F / body weight (3), M_0 / (body weight x 1 m) (3)
+REACTION_BOUND = 5.0  # |channel| bound: 5 body weights (m), far above a walk's reactions
+
+
+def reaction_channel_bounds(layout, phases, lbx, ubx):
+    """Bounds with the extra (reaction) channels' control points appended: free (within
+    REACTION_BOUND) where the control point's basis function reaches into a phase with a
+    free reaction, zero elsewhere (those do not enter any node)."""
+    u = np.concatenate([np.linspace(ph.start, ph.end, 41)[1:-1] for ph in phases if ph.free_reaction])
+    used = np.abs(layout.spline.basis(u)).max(axis=0) > 1e-12  # (M,)
+    ne = layout.extra_channels
+    hi = np.repeat(np.where(used, REACTION_BOUND, 0.0), ne)  # column-major (ne, M)
+    return np.concatenate([lbx, -hi]), np.concatenate([ubx, hi])
 
 
 def control_point_bounds(model, active, frozen, layout):
@@ -705,8 +730,12 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end, end_ph
         if dyn_terms:
             # the phase's ends: the quadrature points stop short of them, where a rest
             # start or end has its largest accelerations and a contact switches
-            groups_out.append(_group(f"dynamics_{ph.name}_first", body, _at_start(dyn_terms, prev, ph, periodic_start), [], ph,
-                                     np.array([[ph.start]]), np.zeros(1), n_p, na))
+            first = _at_start(dyn_terms, prev, ph, periodic_start)
+            if ph.free_reaction:
+                # the touch-down foot's wrench is zero there (ReactionSwitch): its per-foot
+                # rows would all be active at zero, dependent on those equalities
+                first = [t for t in first if t.kind not in PER_FOOT_TERMS]
+            groups_out.append(_group(f"dynamics_{ph.name}_first", body, first, [], ph, np.array([[ph.start]]), np.zeros(1), n_p, na))
             if last:
                 groups_out.append(_group(f"dynamics_{ph.name}_last", body, dyn_terms, [], ph, np.array([[ph.end]]), np.zeros(1), n_p, na))
         # a periodic task's switch at u = 1 (walking's heel strike, into `end_phase`;
@@ -715,6 +744,12 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end, end_ph
             closing = [t.at_switch(ph.name, end_phase) for t in path + dyn_terms if t.closed_phase]
             if closing:
                 groups_out.append(_group(f"path_{ph.name}_end", body, closing, [], ph, np.array([[ph.end]]), np.zeros(1), n_p, na))
+    for ph in phases:
+        if ph.free_reaction:
+            # the reactions continuous through the double support's switches
+            for at_end, u in ((False, ph.start), (True, ph.end)):
+                groups_out.append(_group(f"reaction_switch_{ph.name}_{'end' if at_end else 'start'}", body,
+                                         [ReactionSwitch(at_end=at_end)], [], ph, np.array([[u]]), np.zeros(1), n_p, na))
     times_named = {"start": 0.0, "end": 1.0}
     for k, t in enumerate(terms):
         if t.mode == "endpoint" or (t.mode == "cost" and t.at is not None):
@@ -762,12 +797,20 @@ def _node_outputs(nodes, con_terms, cost_terms, p):
     return g, c, r, lbs, ubs, scales, labels
 
 
+def _node_data(body, y, p, phase, na, m):
+    """NodeData of each of a group's m node times: y holds their states, then their extra
+    channels (Layout.node_matrices)."""
+    ne = body.extra_channels
+    return [NodeData(body, y[3 * na * j : 3 * na * (j + 1)], p, phase,
+                     y[3 * na * m + ne * j : 3 * na * m + ne * (j + 1)] if ne else None) for j in range(m)]
+
+
 def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
     m = times.shape[1]
-    n_y = 3 * na * m
+    n_y = (3 * na + body.extra_channels) * m
     y = ca.SX.sym("y", n_y)
     p = ca.SX.sym("p", n_p)
-    nodes = [NodeData(body, y[3 * na * j : 3 * na * (j + 1)], p, phase) for j in range(m)]
+    nodes = _node_data(body, y, p, phase, na, m)
     g, c, r, lbs, ubs, scales, labels = _node_outputs(nodes, con_terms, cost_terms, p)
     fun = ca.Function(name, [y, p], [g, c, r], ["y", "p"], ["g", "c", "r"], {"cse": True})
     split = {}
@@ -778,7 +821,7 @@ def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
         # (predyn.predict.assembled, NodeGroup.outer)
         nz = body.model.ndof
         z = ca.SX.sym("z", nz * m)
-        znodes = [NodeData(body, y[3 * na * j : 3 * na * (j + 1)], p, phase) for j in range(m)]
+        znodes = _node_data(body, y, p, phase, na, m)
         for j, d in enumerate(znodes):
             d.__dict__["tau_raw"] = z[nz * j : nz * (j + 1)]
         gz, cz, rz = _node_outputs(znodes, con_terms, cost_terms, p)[:3]
@@ -802,7 +845,10 @@ def initial_guess(setup):
     if norm and setup.data_dir is not None:
         P = _normative_guess(setup, P, norm)  # replaces the rows it has curves for
     P = np.clip(P, setup.nlp.lbx[: P.size].reshape(P.shape, order="F"), setup.nlp.ubx[: P.size].reshape(P.shape, order="F"))
-    return {"P": P}
+    out = {"P": P}
+    if setup.layout.extra_channels:  # a free double support: all on the trailing foot to start
+        out["E"] = np.zeros((setup.layout.extra_channels, setup.layout.n_control))
+    return out
 
 
 def ramped_guess(setup):

@@ -124,9 +124,9 @@ def _phase_of(setup, u):
 def _output_function(setup, phase):
     body = setup.body
     na = len(body.active)
-    y = ca.SX.sym("y", 3 * na)
+    y = ca.SX.sym("y", 3 * na + body.extra_channels)
     p = ca.SX.sym("p", setup.params.size)
-    d = NodeData(body, y, p, phase)
+    d = NodeData(body, y[: 3 * na], p, phase, y[3 * na :] if body.extra_channels else None)
     # a flight phase has no ZMP (no ground reaction): NaN there
     zx, zz, my = d.zmp if phase.supports else (ca.SX(np.nan), ca.SX(np.nan), ca.SX(np.nan))
     rows = []
