@@ -68,9 +68,10 @@ class FreeMoment(Term):
             # each foot's own wrench: (c (F_y^2 + F_0^2) -+ m_y F_y) / body weight, finite
             # where a foot's F_y is zero (the switches of a free double support). F_0 (2 %
             # of body weight) keeps the rows off zero there: c F_y^2 -+ m_y F_y alone has
-            # a zero gradient at F = 0, where an unloading foot's rows all meet (IPOPT
-            # stalled at 400 iterations); the bound it adds, c F_0^2 / F_y, is 0.15 N m at
-            # F_y = F_0 and falls as F_y grows
+            # a zero gradient at F = 0, where an unloading foot's rows all meet; the bound
+            # it adds, c F_0^2 / F_y, is 0.15 N m at F_y = F_0 and falls as F_y grows. (The
+            # walking step with these rows still ran out of iterations, with or without
+            # F_0: docs/realism.md, "double support")
             bw = d.body.mass * d.body.gravity
             f0 = FREE_MOMENT_F0_BW * bw
             for s in d.phase.supports:
