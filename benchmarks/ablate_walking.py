@@ -150,6 +150,7 @@ VARIANTS = {
         dict(ph, reaction="free", touch_down="l") if ph["name"] == "double_support" else ph for ph in d["gait"]["phases"]]}},
     "free_reaction_no_free_moment": lambda d: VARIANTS["free_reaction"](_terms(d, drop=("free_moment",))),
     "free_reaction_no_free_moment_cp12": lambda d: _cp(12)(VARIANTS["free_reaction_no_free_moment"](d)),
+    "free_reaction_cp12": lambda d: _cp(12)(VARIANTS["free_reaction"](d)),
     # the discretisation's convergence (issue 17: determinants at 8/12/16 control points)
     "cp16": _cp(16),
     # the strength-normalised effort at 12 control points (the two best single changes)

@@ -91,7 +91,7 @@ def test_moment_form_rows_equal_the_margins_times_the_vertical_force(body):
     for foot in ("l", "r"):
         f, m = d.foot_wrenches[foot]
         outs += [f, m]
-    outs += [ca.vertcat(*[d.position(q)[[0, 2]] for q in (*HEEL, "ball_med_r", "toe_r", "ball_lat_r")])]
+    outs += [ca.vertcat(*[d.position(q)[[0, 2]] for q in (*HEEL, "ball_med_r", "toe_r", "ball_lat_r")]), cop_term.margin_m(d)]
     fun = ca.Function("rows", [y, e], outs)
     bw = body.mass * body.gravity
     state = _state(body, 4)
@@ -104,7 +104,7 @@ def test_moment_form_rows_equal_the_margins_times_the_vertical_force(body):
     ml = np.cross(on_line, fl) + np.array([0.0, 0.002 * bw, 0.0])
     e0 = np.concatenate([fl, ml]) / bw
     vals = [np.asarray(v).ravel() for v in fun(state, e0)]
-    rows_cop, rows_fm, sw0, sw1, fa, ma, fb, mb, xz = vals
+    rows_cop, rows_fm, sw0, sw1, fa, ma, fb, mb, xz, margin = vals
     for k, name in enumerate((*HEEL, "ball_med_r", "toe_r", "ball_lat_r")):
         pos[name] = (xz[2 * k], xz[2 * k + 1])
     # the heel line: on the segment (the equality row zero), inside its ends (both positive)
@@ -117,6 +117,9 @@ def test_moment_form_rows_equal_the_margins_times_the_vertical_force(body):
     o = order["double_support"]["r"]
     margins = [ground.edge_margin(bx, bz, pos[o[k]], pos[o[(k + 1) % 3]]) for k in range(3)]
     np.testing.assert_allclose(rows_cop[3:], np.array(margins) * fb[1] / bw, rtol=1e-9, atol=1e-12)
+    # the output check (m): the left foot on its line (0) and inside its ends, the right
+    # foot's smallest margin
+    np.testing.assert_allclose(margin, min(0.0, min(margins)), atol=1e-9)
     # the free moment rows of each foot: (c (F_y^2 + F_0^2) -+ m_y F_y) / bw
     f0 = FREE_MOMENT_F0_BW * bw
     for k, (f, m) in enumerate(((fa, ma), (fb, mb))):
@@ -144,9 +147,11 @@ def test_the_builder_adds_the_channels_and_the_per_foot_conditions(tmp_path):
     s = build_wholebody_case(task, "step", root=REPO, overrides={"transcription": {"compile": "none"}})
     lay = s.layout
     assert lay.extra_channels == REACTION_CHANNELS
+    Me = lay.n_control
     k0 = lay.n_active * lay.n_control
-    hi = s.nlp.ubx[k0:].reshape(REACTION_CHANNELS, lay.n_control, order="F")
-    lo = s.nlp.lbx[k0:].reshape(REACTION_CHANNELS, lay.n_control, order="F")
+    assert s.nlp.lbx.size == k0 + REACTION_CHANNELS * Me
+    hi = s.nlp.ubx[k0:].reshape(REACTION_CHANNELS, Me, order="F")
+    lo = s.nlp.lbx[k0:].reshape(REACTION_CHANNELS, Me, order="F")
     reach = lay.spline.basis(np.linspace(0.001, 0.199, 50)).max(axis=0) > 0
     np.testing.assert_array_equal(hi, np.where(reach, REACTION_BOUND, 0.0)[None, :].repeat(REACTION_CHANNELS, 0))
     np.testing.assert_array_equal(lo, -hi)

@@ -354,6 +354,30 @@ class FootCop(Term):
             rows.append(ground.edge_margin(cx, cz, xz(p), xz(q)))
         return ca.vertcat(*rows)
 
+    def margin_m(self, d, min_vertical_bw=0.01):
+        """Smallest margin (m) of a loaded foot's centre of pressure in its own contact at
+        node d (the output check of a free double support): signed distances to the
+        polygon's edges, for a foot on two points minus its distance from that line and its
+        distance past either end; feet carrying less than `min_vertical_bw` are left out."""
+        xz = lambda n: (d.position(n)[0], d.position(n)[2])  # noqa: E731
+        bw = d.body.mass * d.body.gravity
+        out = []
+        for s in d.phase.supports:
+            f, m = d.foot_wrenches[s.side] if getattr(d.phase, "free_reaction", False) else (None, None)
+            cx, cz, _ = ground.zmp(f, m) if f is not None else (*d.grf[s.side][1], None)
+            fy = f[1] if f is not None else d.grf[s.side][0][1]
+            o = self.order[d.phase.name][s.side]
+            if len(o) == 2:
+                a, b = xz(o[0]), xz(o[1])
+                gx, gz = b[0] - a[0], b[1] - a[1]
+                length = ca.sqrt(gx**2 + gz**2)
+                along = (gx * (cx - a[0]) + gz * (cz - a[1])) / length
+                rows = [-ca.fabs(ground.edge_margin(cx, cz, a, b)), along, length - along]
+            else:
+                rows = [ground.edge_margin(cx, cz, xz(o[k]), xz(o[(k + 1) % len(o)])) for k in range(len(o))]
+            out.append(ca.if_else(fy > min_vertical_bw * bw, ca.mmin(ca.vertcat(*rows)), np.inf))
+        return ca.mmin(ca.vertcat(*out))
+
     def bounds(self, nodes):
         d = nodes[0]
         if getattr(d.phase, "free_reaction", False):

@@ -132,6 +132,9 @@ def phase_table(gait, groups, path, field="gait"):
         if reaction == "free" and (sides != {"l", "r"} or touch_down not in ("l", "r")):
             raise InputError(path, f"{where}.touch_down", "with reaction: free, a double support (contacts of both feet) and "
                              "the foot that strikes at its start (l or r)", touch_down)
+        if reaction == "free" and any(float(h) != 0.0 for h in heights.values()):
+            # its rows (foot_cop, the free moments) are written for level ground
+            raise InputError(path, f"{where}.heights_m", "level ground (no heights) with reaction: free", heights)
         end = round(u + float(dur), 12)
         out.append({"name": name, "start": u, "end": end, "contacts": list(contacts), "balance": balance,
                     "heights": {k: float(v) for k, v in heights.items()}, "reaction": reaction, "touch_down": touch_down})

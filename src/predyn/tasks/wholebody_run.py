@@ -138,7 +138,12 @@ def _output_function(setup, phase):
             rows += [ca.SX.zeros(3), ca.SX.zeros(2) * np.nan]
     order = next((t.order for t in setup.terms if t.kind == "zmp_support"), None)
     cop = next((t for t in setup.terms if t.kind == "foot_cop"), None)
-    if order and phase.supports:
+    if cop is not None and phase.free_reaction:
+        # a free double support: each loaded foot's centre of pressure in its own contact
+        # (the union polygon's vertex order, fixed at the nominal stance, need not be its
+        # hull when the feet turn)
+        margin = cop.margin_m(d)
+    elif order and phase.supports:
         verts = [(d.position(n)[0], d.position(n)[2]) for n in order[phase.name]]
         margin = ca.mmin(ca.vertcat(*ground.support_margins(zx, zz, verts)))
     elif cop is not None and phase.supports:
