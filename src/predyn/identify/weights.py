@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from predyn.errors import InputError
+from predyn.predict.term_base import cost_term_names
 
 WEIGHTS_UNITS = {"term": "", "weight": "1 (normalised: the weights sum to 1)"}
 SUM_TOL = 1e-6
@@ -78,10 +79,10 @@ def read_weights(path, where=None, field="weights_from"):
 
 def apply_weights_from(case, path, root="."):
     """The case's term list with the weights of its `weights_from` table (relative to `root`)
-    set on the cost terms it names: a term's name is its `name`, else its `type` (the naming
-    of predyn.tasks.wholebody.name_cost_terms for a type that one unnamed cost term has). A
-    table term that names no cost term of the case is an InputError (task file, field, the
-    names it has)."""
+    set on the cost terms it names, by the builder's names (predyn.predict.term_base.
+    cost_term_names: a term's `name`, else its `type`, numbered when several unnamed share
+    it). A table term that names no cost term of the case is an InputError (task file,
+    field, the names it has)."""
     ref = case.get("weights_from")
     terms = [dict(t) for t in case["terms"]]
     if not ref:
@@ -89,12 +90,7 @@ def apply_weights_from(case, path, root="."):
     field = f"cases.{case['name']}.weights_from"
     weights = read_weights(Path(root) / ref, where=path, field=field)
     cost = [t for t in terms if t.get("mode") == "cost"]
-    unnamed = [t["type"] for t in cost if not t.get("name")]
-    names = {}
-    for t in cost:
-        n = t.get("name") or (t["type"] if unnamed.count(t["type"]) == 1 else None)
-        if n is not None:
-            names[n] = t
+    names = dict(zip(cost_term_names([(t["type"], t.get("name") or None) for t in cost]), cost))
     unknown = sorted(set(weights) - set(names))
     if unknown:
         raise InputError(path, field, f"a table of the case's cost terms ({sorted(names)})", f"terms {unknown} in {ref}")

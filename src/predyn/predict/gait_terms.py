@@ -363,9 +363,9 @@ class FootCop(Term):
         bw = d.body.mass * d.body.gravity
         out = []
         for s in d.phase.supports:
-            f, m = d.foot_wrenches[s.side] if getattr(d.phase, "free_reaction", False) else (None, None)
-            cx, cz, _ = ground.zmp(f, m) if f is not None else (*d.grf[s.side][1], None)
-            fy = f[1] if f is not None else d.grf[s.side][0][1]
+            f, m = d.foot_wrenches[s.side]
+            cx, cz, _ = ground.zmp(f, m)
+            fy = f[1]
             o = self.order[d.phase.name][s.side]
             if len(o) == 2:
                 a, b = xz(o[0]), xz(o[1])

@@ -159,6 +159,21 @@ class Term:
         return self.phases is None or (phase is not None and phase.name in self.phases)
 
 
+def cost_term_names(terms):
+    """Names of cost terms [(kind, name or None)], in order: a term's own name, else its
+    kind, numbered (kind_1, kind_2, ...) among the unnamed terms of that kind when there are
+    several (a named group effort beside the task's unnamed effort leaves it `joint_torques`).
+    The one rule of the builder (predyn.tasks.wholebody.name_cost_terms) and of weights_from."""
+    unnamed = [k for k, n in terms if n is None]
+    out, seen = [], []
+    for kind, name in terms:
+        if name is None:
+            name = kind if unnamed.count(kind) == 1 else f"{kind}_{seen.count(kind) + 1}"
+            seen.append(kind)
+        out.append(name)
+    return out
+
+
 def _common(spec):
     at = spec.get("at")
     if at is not None and not isinstance(at, list):

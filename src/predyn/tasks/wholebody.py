@@ -26,7 +26,7 @@ from predyn.predict.evaluation import Body, NodeData, Parameters, generic_postur
 from predyn.predict.gait_terms import ReactionSwitch
 from predyn.predict.solver import ipopt_option_error
 from predyn.predict.catalogue import term_from_spec, term_schema
-from predyn.predict.term_base import TaskData, TermContext
+from predyn.predict.term_base import TaskData, TermContext, cost_term_names
 from predyn.predict.terms import glob_match
 from predyn.schemas import read_yaml, validate
 from predyn.tasks.phases import build_phases, end_instant, mirror_name, phase_names, phase_table, swing_start
@@ -614,14 +614,8 @@ def name_cost_terms(terms, params):
     the file's weight) and `cost_scale:<name>` (default 1): a weighted sum of objectives
     changes by parameters only (a Pareto study reuses one build)."""
     cost = [t for t in terms if t.mode == "cost"]
-    # numbered among the unnamed of a kind only: a named term beside it (e.g. a group's
-    # effort) leaves the task's own `joint_torques` its name
-    unnamed = [t.kind for t in cost if t.name is None]
-    seen = []
-    for t in cost:
-        if t.name is None:
-            t.name = t.kind if unnamed.count(t.kind) == 1 else f"{t.kind}_{seen.count(t.kind) + 1}"
-            seen.append(t.kind)
+    for t, name in zip(cost, cost_term_names([(t.kind, t.name) for t in cost])):
+        t.name = name
     names = [t.name for t in cost]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
