@@ -18,7 +18,8 @@ from predyn.model import load_model
 from predyn.predict.evaluation import Body, NodeData, Parameters, Phase, Support
 from predyn.predict.gait_terms import FREE_MOMENT_F0_BW, FootCop, FreeMoment, ReactionSwitch
 from predyn.tasks.phases import phase_table
-from predyn.tasks.wholebody import REACTION_BOUND, REACTION_CHANNELS, build_wholebody_case, load_wholebody_task
+from predyn.tasks.body_case import REACTION_BOUND, REACTION_CHANNELS
+from predyn.tasks.wholebody import build_wholebody_case, load_wholebody_task
 
 from conftest import REPO
 

@@ -226,7 +226,7 @@ def test_box_distance_against_sampled_surface():
 
 @pytest.mark.slow
 def test_foot_targets_place_and_turn_the_feet(setup):
-    from predyn.tasks.wholebody import neutral_points
+    from predyn.tasks.body_case import neutral_points
 
     npos = neutral_points(setup.model, setup.body.dyn)
     pts = ["heel_med_r", "heel_lat_r", "ball_med_r", "ball_lat_r", "heel_med_l", "heel_lat_l", "ball_med_l", "ball_lat_l"]
@@ -338,7 +338,7 @@ def test_rest_ends_tie_exactly_the_released_control_points(setup):
     there and kept elsewhere."""
     from predyn.predict.bspline import ClampedBSpline
     from predyn.predict.lifting_terms import Rest
-    from predyn.tasks.lifting import release_rest_bounds
+    from predyn.tasks.body_case import release_rest_bounds
 
     M = setup.layout.n_control
     sp = ClampedBSpline(M)

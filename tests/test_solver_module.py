@@ -124,7 +124,7 @@ def test_option_check_names_the_bad_option():
 @pytest.mark.parametrize("bad", [{"max_itr": 10}])
 def test_wholebody_task_check_uses_the_solver_module(bad):
     from predyn.errors import InputError
-    from predyn.tasks.wholebody import _check_ipopt
+    from predyn.tasks.body_task import _check_ipopt
 
     with pytest.raises(InputError, match="max_itr"):
         _check_ipopt(bad, "task.yaml", "ipopt")

@@ -12,7 +12,8 @@ import pytest
 
 from predyn.predict.assembled import Layout
 from predyn.predict.terms import glob_match
-from predyn.tasks.wholebody import _stride_values, case_model, load_wholebody_task, ramped_guess
+from predyn.tasks.body_case import case_model
+from predyn.tasks.wholebody import _stride_values, load_wholebody_task, ramped_guess
 from predyn.tasks.wholebody_run import mirror_full
 
 REPO = Path(__file__).resolve().parents[1]

@@ -1,6 +1,6 @@
 """The whole-body engine's predictor: one walking case (predyn.tasks.wholebody) or lifting
 case (predyn.tasks.lifting), built once, its candidate cost terms' weights the NLP
-parameters `cost_weight:<name>` (predyn.tasks.wholebody.name_cost_terms). Cost terms not
+parameters `cost_weight:<name>` (predyn.tasks.body_case.name_cost_terms). Cost terms not
 among the candidates keep their file weight; terms listed in `add_terms` (cost terms the
 case does not have, e.g. zmp_support as a cost) are appended to the case's terms.
 

@@ -269,7 +269,7 @@ class ReactionSwitch(Term):
     """A free double support's reactions continuous through its switches: at the phase's
     start the touch-down foot's wrench is zero (heel strike), at its end the other foot's
     (toe-off); rows F / body weight and M_0 / (body weight x 1 m). Added by the assembly to
-    each phase with `reaction: free` (predyn.tasks.wholebody.assemble_groups), not listed in
+    each phase with `reaction: free` (predyn.tasks.body_case.assemble_groups), not listed in
     a task file."""
 
     needs_dynamics = True

@@ -163,7 +163,7 @@ def cost_term_names(terms):
     """Names of cost terms [(kind, name or None)], in order: a term's own name, else its
     kind, numbered (kind_1, kind_2, ...) among the unnamed terms of that kind when there are
     several (a named group effort beside the task's unnamed effort leaves it `joint_torques`).
-    The one rule of the builder (predyn.tasks.wholebody.name_cost_terms) and of weights_from."""
+    The one rule of the builder (predyn.tasks.body_case.name_cost_terms) and of weights_from."""
     unnamed = [k for k, n in terms if n is None]
     out, seen = [], []
     for kind, name in terms:

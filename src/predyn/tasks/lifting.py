@@ -1,5 +1,6 @@
 """Box lifting with the whole-body model (book ch. 8, FORMULATION sec. 10): a task file
-(schema `lifting_task.schema.yaml`) becomes one phase with both feet flat and held in
+(schema `lifting_task.schema.yaml`), the lifting plug-in of the one builder
+(predyn.tasks.body_case): one phase with both feet flat and held in
 place, a box carried by the hands (predyn.predict.carried.CarriedBox, its reaction on the
 hands an external load of the dynamics), the terms of the catalogue and an AssembledNLP
 over the spline layout of the active DOFs; solved as feasibility then optimal like walking
@@ -12,26 +13,20 @@ ground and d in front of that origin, level, in the sagittal plane.
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-from predyn.dynamics import ExternalLoad, make_dynamics
+from predyn.dynamics import ExternalLoad
 from predyn.dynamics import ground
 from predyn.errors import InputError
-from predyn.predict.assembled import AssembledNLP, Layout
 from predyn.predict.carried import CarriedBox
-from predyn.predict.evaluation import Body, Parameters, generic_posture, independent_rows, point_jacobians
-from predyn.predict.catalogue import term_from_spec
+from predyn.predict.evaluation import independent_rows
 from predyn.predict.solver import ipopt_options, nlp_solver
-from predyn.predict.term_base import TaskData, TermContext
-from predyn.predict.terms import glob_match
-from predyn.schemas import read_yaml, validate
+from predyn.predict.term_base import TaskData
+from predyn.tasks.body_case import TaskKind, WholeBodySetup, build_body_case, ramped_values
+from predyn.tasks.body_task import load_task_cases
 from predyn.tasks.phases import make_phase, support
-from predyn.tasks.wholebody import (WholeBodySetup, WholeBodyTask, merge_over, case_model, case_passive, case_term_specs, load_task_cases, ramped_guess, neutral_points, per_dof_patterns,
-                                    assemble_groups, control_point_bounds)
 
 CASE_KEYS = ("freeze", "body", "box", "feet", "duration_s", "transcription", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal",
              "normalise_objectives", "weights", "term_options", "weights_from", "passive_moments")
@@ -81,29 +76,6 @@ class LiftingSetup(WholeBodySetup):
         lifting_figures(self, add_box(self, ev), rows, directory)
 
 
-def release_rest_bounds(terms, layout, lbx, ubx):
-    """Drop the joint-limit bounds of the control points a rest end ties to the end one (a
-    clamped spline's q' = 0 at u = 0 is P1 = P0, q'' = 0 then P2 = P1; mirrored at u = 1):
-    the end point's bounds hold them already, and a DOF starting at its limit then made the
-    rest rows and both bounds dependent active constraints (measured: 17 dependent
-    combinations at the Millard case's optimum). In place on lbx, ubx (n_x,)."""
-    na, M = layout.n_active, layout.n_control
-    for t in terms:
-        if t.kind != "rest":
-            continue
-        k = 2 if t.accelerations else 1
-        for at in t.at:
-            if at in ("start", 0.0):
-                cps = range(1, k + 1)
-            elif at in ("end", 1.0):
-                cps = range(M - 1 - k, M - 1)
-            else:
-                continue  # at an inner time no control point is tied
-            for c in cps:
-                lbx[c * na : (c + 1) * na] = -np.inf
-                ubx[c * na : (c + 1) * na] = np.inf
-
-
 def _box_position(place, name, path):
     h, d = float(place["height_m"]), float(place["distance_m"])
     if h <= 0:
@@ -129,84 +101,69 @@ def foot_targets(model, npos, points, distance_m=None, angle_deg=0.0):
     return out
 
 
+class Lifting(TaskKind):
+    """The lifting plug-in: one phase with both feet flat and held at their targets (the
+    neutral stance, turned out and spread as the case's `feet` ask), the box carried by the
+    hands (its reaction on each hand a load of the dynamics), the duration the case's."""
+
+    def load(self, path):
+        return load_lifting_task(path)
+
+    def duration(self, task, case):
+        return float(case["duration_s"])
+
+    def loads(self, b):
+        # the box's reaction on each hand, at the hand point, computed from the node's motion
+        return [ExternalLoad(f"box_{s}", b.model.point(p).frame, b.model.point(p).position) for s, p in HANDS.items()]
+
+    def load_models(self, b):
+        bx = b.case["box"]
+        size = (float(bx["size_m"]["depth"]), float(bx["size_m"]["height"]), float(bx["size_m"]["width"]))
+        box = CarriedBox.for_model(b.model, b.dyn, float(bx["mass_kg"]), size, HANDS["r"], HANDS["l"],
+                                   rotational=bool(bx.get("rotational_inertia", False)), handle_height=float(bx.get("handle_height_m", 0.0)))
+        b.extra["box"] = box
+        b.extra["box_positions"] = {w: _box_position(bx[w], w, b.path) for w in ("start", "end")}
+        return {f"box_{s}": box.hand_load for s in HANDS}
+
+    def phases(self, b):
+        feet = b.case["feet"]
+        foot_points = feet["points"]
+        targets = foot_targets(b.model, b.npos, foot_points, feet.get("distance_m"), float(feet.get("angle_deg", 0.0)))
+        jacs = {p: b.jacs[p] for p in foot_points}
+        supports = [support(b.model, s, [p for p in foot_points if p.endswith("_" + s)]) for s in ("l", "r")]
+        # the heights first (y: they keep each sole flat on the floor, its pitch included),
+        # then the horizontal rows; a row dependent on earlier ones is dropped (the constraint
+        # Jacobian would be singular). In the order point by point, the left heel's two
+        # corners took the rank that the left ball's height needed, and the left sole pitched
+        # its ball 11-14 cm into the floor through every lift (box_9kg: measured)
+        keep = independent_rows({(p, c): jacs[p][c] for c in (1, 0, 2) for p in foot_points})
+        b.extra["targets"] = targets
+        b.extra["per_point_axes"] = {p: [c for (q, c) in keep if q == p] for p in foot_points}
+        return [make_phase("stance", 0.0, 1.0, supports, jacs)]
+
+    def task_data(self, b):
+        return TaskData(polygon_order={"stance": _hull_order(b.extra["targets"])}, box=b.extra["box"],
+                        box_positions=b.extra["box_positions"], root=b.root)
+
+    def term_specs(self, b, spec):
+        if spec["type"] == "point_position" and spec.get("targets") == "feet":
+            spec["targets"] = {p: v.tolist() for p, v in b.extra["targets"].items()}
+            spec["per_point_axes"] = b.extra["per_point_axes"]
+        return [spec]
+
+    def setup(self, b, layout, nlp, terms, data_dir):
+        return LiftingSetup(b.task, b.case, b.model, b.body, layout, list(b.phases), b.params, nlp, terms, {}, b.case.get("initial", {}),
+                            b.params.pack(), 0.0, data_dir, box=b.extra["box"], box_positions=b.extra["box_positions"])
+
+
+HANDS = {"r": "hand_r", "l": "hand_l"}
+LIFTING = Lifting()
+
+
 def build_lifting_case(task, case_name, root=".", progress=None, overrides=None, data_dir=None):
     """Build the AssembledNLP of one lifting case (task: WholeBodyTask from
     load_lifting_task, or a path)."""
-    t_build = time.perf_counter()
-    task = task if isinstance(task, WholeBodyTask) else load_lifting_task(task)
-    case = merge_over(task.case(case_name), overrides or {})
-    data, path = task.data, task.path
-    model = case_model(task, case, root)
-    T = float(case["duration_s"])
-    names = model.dof_names
-    frozen = set(glob_match(names, case.get("freeze", [])))
-    active = [i for i, n in enumerate(names) if n not in frozen and model.joints[i].upper > model.joints[i].lower]
-    params = Parameters()
-    params.add("objective_weight", 1.0)
-    params.add("objective_scale", 1.0)
-
-    bx = case["box"]
-    size = (float(bx["size_m"]["depth"]), float(bx["size_m"]["height"]), float(bx["size_m"]["width"]))
-    # the box's reaction on each hand, at the hand point, computed from the node's motion
-    hands = {"r": "hand_r", "l": "hand_l"}
-    loads = [ExternalLoad(f"box_{s}", model.point(p).frame, model.point(p).position) for s, p in hands.items()]
-    dyn = make_dynamics(model, loads, formulation="spatial")
-    box = CarriedBox.for_model(model, dyn, float(bx["mass_kg"]), size, hands["r"], hands["l"],
-                               rotational=bool(bx.get("rotational_inertia", False)), handle_height=float(bx.get("handle_height_m", 0.0)))
-    positions = {w: _box_position(bx[w], w, path) for w in ("start", "end")}
-    load_models = {"box_r": box.hand_load, "box_l": box.hand_load}
-    body = Body(model, dyn, active, model.neutral, params, [ld.name for ld in loads], load_models,
-                passive=case_passive(case, model, path, root))
-    npos = neutral_points(model, dyn)
-
-    feet = case["feet"]
-    foot_points = feet["points"]
-    targets = foot_targets(model, npos, foot_points, feet.get("distance_m"), float(feet.get("angle_deg", 0.0)))
-    # rank tests at a generic posture near neutral (fixed seed). At the neutral one (feet
-    # flat, as walking's) the rows differ, and so does the path: the feasible stage ended
-    # after 9 iterations at a point from which the optimal stage found a worse optimum
-    # (box_9kg: effort 1.50 s, stability 0.0671 m^2 s, dominated by the effort case's
-    # 1.42 s, 0.0670; against 1.59 s, 0.0592 from here: measured)
-    q_generic = generic_posture(model, active)
-    jacs = point_jacobians(dyn, active, q_generic, foot_points)
-    supports = [support(model, s, [p for p in foot_points if p.endswith("_" + s)]) for s in ("l", "r")]
-    phase = make_phase("stance", 0.0, 1.0, supports, jacs)
-    # the heights first (y: they keep each sole flat on the floor, its pitch included),
-    # then the horizontal rows; a row dependent on earlier ones is dropped (the constraint
-    # Jacobian would be singular). In the order point by point, the left heel's two
-    # corners took the rank that the left ball's height needed, and the left sole pitched
-    # its ball 11-14 cm into the floor through every lift (box_9kg: measured)
-    keep = independent_rows({(p, c): jacs[p][c] for c in (1, 0, 2) for p in foot_points})
-    per_point_axes = {p: [c for (q, c) in keep if q == p] for p in foot_points}
-    hull = _hull_order(targets)
-
-    act_names = [names[i] for i in active]
-    actuated_names = [names[i] for i in body.actuated]
-    tl = per_dof_patterns(data["torque_limits_Nm"], actuated_names, None, "torque_limits_Nm", path)
-    task_data = TaskData(polygon_order={"stance": hull}, box=box, box_positions=positions, root=str(root))
-    ctx = TermContext(model, body, params, task_data, str(path), actuated_names, tl)
-    terms = []
-    for k, spec in case_term_specs(case, path, root):
-        if spec["type"] == "point_position" and spec.get("targets") == "feet":
-            spec["targets"] = {p: v.tolist() for p, v in targets.items()}
-            spec["per_point_axes"] = per_point_axes
-        try:
-            terms.append(term_from_spec(spec, ctx))
-        except (ValueError, KeyError) as err:
-            raise InputError(path, f"cases.{case['name']}.terms.{k}", str(err), spec.get("type")) from None
-
-    trc = case["transcription"]
-    layout = Layout(tuple(act_names), int(trc["control_points"]), T)
-    groups = assemble_groups(body, layout, [phase], terms, trc, params, closed_end=True)
-    lbx, ubx = control_point_bounds(model, active, frozen, layout)
-    release_rest_bounds(terms, layout, lbx, ubx)
-    opts = {f"ipopt.{k}": v for k, v in case.get("ipopt", {}).items()}
-    nlp = AssembledNLP(layout, groups, params.size, lbx, ubx, options=opts, progress=progress,
-                       cost_hessian=trc.get("cost_hessian", "exact"), compiler=trc.get("compile", "none"))
-    setup = LiftingSetup(task, case, model, body, layout, [phase], params, nlp, terms, {}, case.get("initial", {}), params.pack(), 0.0,
-                         None if data_dir is None else Path(data_dir), box=box, box_positions=positions)
-    setup.build_s = time.perf_counter() - t_build
-    return setup
+    return build_body_case(task, case_name, LIFTING, root=root, progress=progress, overrides=overrides, data_dir=data_dir)
 
 
 def _hull_order(targets):
@@ -228,7 +185,7 @@ def lifting_initial_guess(setup):
     translations), clipped to the joint limits."""
     M = setup.layout.n_control
     ini = setup.initial
-    P = ramped_guess(setup)
+    P = ramped_values(setup, np.linspace(0.0, 1.0, M))
     lb = setup.nlp.lbx[: P.size].reshape(P.shape, order="F")
     ub = setup.nlp.ubx[: P.size].reshape(P.shape, order="F")
     P = np.clip(P, lb, ub)

@@ -79,7 +79,8 @@ def check_studies(studies, where="config"):
     and every value against the schema of the task field it sets (backpack_lb: a load's
     mass_lb >= 0; knee_flexion_max_deg: above the knee's lower limit; body_percentile: in
     (0, 100) and a row of the anthropometry table)."""
-    from predyn.tasks.wholebody import model_for_checks, load_wholebody_task
+    from predyn.tasks.body_task import model_for_checks
+    from predyn.tasks.wholebody import load_wholebody_task
 
     out = {}
     for k, study in enumerate(studies or []):
