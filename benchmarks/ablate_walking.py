@@ -41,6 +41,17 @@ def _terms(d, add=(), drop=()):
     return d
 
 
+GROUP_EFFORTS = ("effort_hip", "effort_knee", "effort_trunk")  # the task's joint-group efforts
+
+
+def _book_effort(d):
+    """The effort alone (the task's joint-group efforts dropped, no normalisation by the
+    feasible solution: one term), as the step was before the groups were identified."""
+    d["terms"] = [t for t in d["terms"] if t.get("name") not in GROUP_EFFORTS]
+    d["normalise_objectives"] = False
+    return d
+
+
 def _limits(over):
     """Torque limits (N m) for some patterns, placed first (patterns match in file order)."""
     def f(d):
@@ -75,6 +86,7 @@ def _with(term):
 # Each variant is one change to the task file (docs/realism.md has the table they gave).
 VARIANTS = {
     "default": lambda d: d,
+    "cp8": _cp(8),
     "cp12": _cp(12),
     # passive joint moments: none, Anderson's joint-limit set, Riener & Edrich's coupled legs
     "no_passive_moments": lambda d: {**d, "passive_moments": None},
@@ -157,20 +169,22 @@ VARIANTS = {
     "strength_effort_cp12": lambda d: _cp(12)(VARIANTS["strength_effort"](d)),
     # the weights identified on subject01_walk1 over effort, mechanical energy and head
     # stability (config/identify_walking_physics.yaml; needs its weights.parquet)
-    "identified_physics": lambda d: {**_terms(d, add=[
+    "identified_physics": lambda d: {**_terms(_book_effort(d), add=[
         {"type": "mechanical_energy", "mode": "cost", "name": "mechanical_energy"},
         {"type": "point_acceleration", "mode": "cost", "name": "head_stability",
          "points": ["head_front_r", "head_front_l", "head_back_r", "head_back_l"]}]),
         "cases": [dict(c, weights_from="results/identify/walking/walking_physics_subject01/weights.parquet") if c["name"] == "step" else c
                   for c in d["cases"]]},
-    # the weights identified on subject01_walk1 over the effort and the hip, knee and trunk
-    # efforts (config/identify_walking_groups.yaml; needs its weights.parquet)
-    "identified_groups": lambda d: {**_terms(d, add=[
-        {"type": "joint_torques", "mode": "cost", "normalise": True, "name": n, "dofs": dofs}
-        for n, dofs in (("effort_hip", ["hip_*"]), ("effort_knee", ["knee_*"]), ("effort_trunk", ["spine*", "neck*"]))]),
-        "cases": [dict(c, weights_from="results/identify/walking/walking_groups_subject01/weights.parquet") if c["name"] == "step" else c
-                  for c in d["cases"]]},
-    "identified_groups_cp12": lambda d: _cp(12)(VARIANTS["identified_groups"](d)),
+    # the weights of an identification over the effort and the hip, knee and trunk efforts
+    # (config/identify_walking_groups.yaml; needs its weights.parquet) in place of the task's
+    "identified_groups": lambda d: {**d, "cases": [
+        dict(c, weights_from="results/identify/walking/walking_groups_subject01/weights.parquet") if c["name"] == "step" else c
+        for c in d["cases"]]},
+    # the step as it was before the joint-group efforts and 12 control points (main at
+    # ebdb727): the effort alone at 8 control points (the stride at 13)
+    "book_effort_cp8": lambda d: {**_cp(8)(_book_effort(d)), "cases": [
+        dict(c, transcription={**c.get("transcription", {}), "control_points": 13}) if c["name"] == "stride" else c for c in d["cases"]]},
+    "book_effort": _book_effort,
     # the book's mechanical energy (eq. 5.8, |tau qd| of the active torques) and joint
     # accelerations (smoothness) next to the effort, two weights each
     **{f"mechanical_energy_{w:g}": _with({"type": "mechanical_energy", "mode": "cost", "weight": float(w)}) for w in (1, 10)},

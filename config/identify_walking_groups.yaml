@@ -5,9 +5,11 @@
 # of one at the ankle. Whether people's relative costs of the joint groups differ from the
 # torque limits' (tendon elasticity and muscle economy are not in the model) is what this
 # fit asks of the training walk. Candidates: the step's effort over all DOFs and the efforts
-# of the hips, knees and trunk over it (joint_torques over those DOFs only; each divided by
-# its value at the feasible solution, book eq. 8.19), so raising one makes that group
-# dearer against the ankles and arms. Opt in, over the default config:
+# of the hips, knees and trunk over it (the task's terms effort_hip, effort_knee,
+# effort_trunk: joint_torques over those DOFs only; each divided by its value at the
+# feasible solution, book eq. 8.19), so raising one makes that group dearer against the
+# ankles and arms. Its result is the task's weights (config/tasks/walking.yaml); "default"
+# in its fit table is the effort alone. Opt in, over the default config:
 #   tools/run.sh results/identify/walking/walking_groups_subject01/weights.parquet --configfile config/identify_walking_groups.yaml
 # Train: the processed subject01 walk (its mean gait cycle); test: Schwartz 2008 Free (never fitted).
 identify:
@@ -16,10 +18,6 @@ identify:
     task: config/tasks/walking.yaml
     case: step
     terms: [joint_torques, effort_hip, effort_knee, effort_trunk]
-    add_terms:
-      - {type: joint_torques, normalise: true, name: effort_hip, weight: 0.0, dofs: ["hip_*"]}
-      - {type: joint_torques, normalise: true, name: effort_knee, weight: 0.0, dofs: ["knee_*"]}
-      - {type: joint_torques, normalise: true, name: effort_trunk, weight: 0.0, dofs: ["spine*", "neck*"]}
     default: {joint_torques: 1.0, effort_hip: 0.0, effort_knee: 0.0, effort_trunk: 0.0}
     start: {joint_torques: 0.4, effort_hip: 0.2, effort_knee: 0.2, effort_trunk: 0.2}
     train:

@@ -163,6 +163,7 @@ def test_read_weights_errors_name_the_table(tmp_path):
 def test_weights_from_sets_the_cost_weights_in_the_builder(tmp_path, monkeypatch):
     """A whole-body case with weights_from: the builder sets cost_weight:<name> from the
     table (the NLP assembly is stubbed: only the parameters are checked)."""
+    import predyn.tasks.body_case as bc
     import predyn.tasks.wholebody as wb
 
     class StubNLP:
@@ -170,11 +171,11 @@ def test_weights_from_sets_the_cost_weights_in_the_builder(tmp_path, monkeypatch
             pass
 
     def stub_groups(body, layout, phases, terms, trc, params, closed_end, end_phase=None):
-        wb.name_cost_terms(terms, params)
+        bc.name_cost_terms(terms, params)
         return []
 
-    monkeypatch.setattr(wb, "AssembledNLP", StubNLP)
-    monkeypatch.setattr(wb, "assemble_groups", stub_groups)
+    monkeypatch.setattr(bc, "AssembledNLP", StubNLP)
+    monkeypatch.setattr(bc, "assemble_groups", stub_groups)
     task = wb.load_wholebody_task(REPO / "config/tasks/walking.yaml")
     terms = list(task.case("step")["terms"]) + [{"type": "zmp_support", "mode": "cost", "name": "stability"}]
     table = _weights_file(tmp_path / "weights.parquet", {"joint_torques": 0.3, "stability": 0.7})
@@ -193,7 +194,7 @@ def test_cost_terms_are_numbered_among_the_unnamed_of_their_kind():
     (an identification's candidates name it so); two unnamed ones are numbered."""
     from types import SimpleNamespace as NS
 
-    import predyn.tasks.wholebody as wb
+    from predyn.tasks.body_case import name_cost_terms
 
     class Params:
         def __init__(self):
@@ -207,15 +208,15 @@ def test_cost_terms_are_numbered_among_the_unnamed_of_their_kind():
 
     terms = [term("joint_torques"), term("joint_torques", mode="path"), term("joint_torques", "effort_hip", 0.2)]
     params = Params()
-    wb.name_cost_terms(terms, params)
+    name_cost_terms(terms, params)
     assert [t.name for t in terms if t.mode == "cost"] == ["joint_torques", "effort_hip"]
     assert params.values == {"cost_weight:joint_torques": 1.0, "cost_scale:joint_torques": 1.0,
                              "cost_weight:effort_hip": 0.2, "cost_scale:effort_hip": 1.0}
     two = [term("joint_torques"), term("dof_value", "pelvis"), term("joint_torques")]
-    wb.name_cost_terms(two, Params())
+    name_cost_terms(two, Params())
     assert [t.name for t in two] == ["joint_torques_1", "pelvis", "joint_torques_2"]
     with pytest.raises(ValueError, match="more than once"):
-        wb.name_cost_terms([term("joint_torques"), term("dof_value", "joint_torques")], Params())
+        name_cost_terms([term("joint_torques"), term("dof_value", "joint_torques")], Params())
 
 
 def test_weights_from_names_the_terms_as_the_builder_does(tmp_path):
@@ -323,3 +324,33 @@ def test_identified_weights_apply_to_normalised_terms(tmp_path):
     task = load_wholebody_task(path)
     assert task.case("step")["normalise_objectives"] is True
     assert task.case("step_identified")["normalise_objectives"] is False
+
+
+def test_drop_terms_leave_the_named_cost_terms_out_of_the_prediction(monkeypatch):
+    """An identification over the walking step's effort alone (`drop_terms`: the task's
+    joint-group efforts) builds the step without them; a name that is not a cost term of
+    the case is an InputError naming the task file and the names it has."""
+    from types import SimpleNamespace as NS
+
+    import predyn.tasks.wholebody as wb
+    from predyn.identify.wholebody import WholeBodyPredictor
+
+    seen = {}
+
+    def stub_build(task, case, root=".", progress=None, overrides=None, data_dir=None):
+        seen["terms"] = (overrides or {}).get("terms", task.case(case)["terms"])
+        cost = [NS(mode="cost", name=t.get("name", t["type"]), weight=t.get("weight", 1.0)) for t in seen["terms"] if t.get("mode") == "cost"]
+        return NS(terms=cost, build_s=0.0)
+
+    monkeypatch.setattr(wb, "build_wholebody_case", stub_build)
+    groups = ["effort_hip", "effort_knee", "effort_trunk"]
+    task = REPO / "config/tasks/walking.yaml"
+    full = WholeBodyPredictor(task, "step", ["joint_torques", *groups])
+    assert [t.name for t in full.setup.terms] == ["joint_torques", *groups]
+    alone = WholeBodyPredictor(task, "step", ["joint_torques"], drop_terms=groups)
+    assert [t.name for t in alone.setup.terms] == ["joint_torques"]
+    # the task's constraints stay: only cost terms are dropped
+    assert sum(t.get("mode") != "cost" for t in seen["terms"]) == sum(t.get("mode") != "cost" for t in wb.load_wholebody_task(task).case("step")["terms"])
+    with pytest.raises(InputError, match="drop_terms") as err:
+        WholeBodyPredictor(task, "step", ["joint_torques"], drop_terms=["effort_ankle"])
+    assert "effort_ankle" in str(err.value) and "walking.yaml" in str(err.value)

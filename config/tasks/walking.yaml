@@ -6,7 +6,9 @@ description: >
   polygon, ground reactions from the two-step algorithm, friction, arm-leg coupling,
   wrist-hip self-avoidance, symmetry between 0 and T, knee flexion 60 +- 5 deg at
   mid-swing, the start foot positions for the step length. Feasibility first from the
-  neutral posture (J = constant), then dynamic effort (eq. 7.26, normalised).
+  neutral posture (J = constant), then dynamic effort (eq. 7.26, normalised) with the
+  efforts of the hips, knees and trunk beside it, their weights identified on a measured
+  walk (rule identify).
 source: "Xiang, Arora, Abdel-Malek (2019), ch. 7 (7.6-7.11); FORMULATION.md sec. 4, 9"
 model: config/models/wholebody.yaml
 # book 7.4.1: wrists, clavicles, neck and two spine joints frozen, 38 active DOFs. The
@@ -80,9 +82,22 @@ loads:
 # evaluates them, at 4 Gauss points per knot interval plus the knots and phase ends: with
 # 3 points per phase on the constraint grid the ZMP left the polygon by up to 1 cm between
 # them (measured on the 101-point profile grid; 4 Gauss points: inside at every point)
-transcription: {control_points: 8, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: gcc}
+# 12 control points: the step's effort falls by 40 % from 8 to 12 and by 9 % more to 16,
+# and the hip and knee moments with it (docs/realism.md, "The discretisation's
+# convergence"); 8 were not converged
+transcription: {control_points: 12, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: gcc}
+# the cost: the effort over every actuated DOF and the efforts of the hips, knees and
+# trunk (each joint_torques over those DOFs), each divided by its value at the feasible
+# solution (normalise_objectives, book eq. 8.19). Weights identified on subject01_walk1
+# at 12 control points, Schwartz 2008 held out (config/identify_walking_groups.yaml;
+# docs/realism.md, "Joint-group efforts identified"): the measured walk pays more of its
+# effort at the ankle and less at the hip than the effort alone predicts
+normalise_objectives: true
 terms:
-  - {type: joint_torques, mode: cost, normalise: true}
+  - {type: joint_torques, mode: cost, normalise: true, weight: 0.171542}
+  - {type: joint_torques, mode: cost, normalise: true, name: effort_hip, dofs: ["hip_*"], weight: 0.380855}
+  - {type: joint_torques, mode: cost, normalise: true, name: effort_knee, dofs: ["knee_*"], weight: 0.425613}
+  - {type: joint_torques, mode: cost, normalise: true, name: effort_trunk, dofs: ["spine*", "neck*"], weight: 0.021990}
   # torque limits at the spline's knots and the phase ends (`grid: knots`), not at the 4
   # Gauss points per interval: 1225 of the step's 1888 rows were these, and none binds
   # between knots (bench_walking.py, variant torque_limits_everywhere: 0.29 -> 0.21 s per
@@ -138,8 +153,8 @@ cases:
   - {name: speed_1.4, gait: {speed_m_s: 1.4}}
   # a full stride (two steps, cyclic: q, qd, qdd at 2T are those at 0 two step lengths ahead)
   # without the mirror symmetry: the symmetric step, mirrored into its second half, is a
-  # solution of it (tests/test_walking.py); 13 control points = the step's knots twice
+  # solution of it (tests/test_walking.py); 21 control points = the step's knots twice
   - name: stride
     gait: {steps: 2}
-    transcription: {control_points: 13}
+    transcription: {control_points: 21}
     initial: {ramp: {pelvis_tx: [-0.3, 0.9]}}

@@ -2,7 +2,8 @@
 case (predyn.tasks.lifting), built once, its candidate cost terms' weights the NLP
 parameters `cost_weight:<name>` (predyn.tasks.body_case.name_cost_terms). Cost terms not
 among the candidates keep their file weight; terms listed in `add_terms` (cost terms the
-case does not have, e.g. zmp_support as a cost) are appended to the case's terms.
+case does not have, e.g. zmp_support as a cost) are appended to the case's terms, and the
+cost terms named in `drop_terms` left out (a fit over the task's other terms without them).
 
 Each term is divided by its value at the feasible solution (`cost_scale:<name>`, book
 eq. 8.19), computed once so that the weights mean the same in every evaluation. Each
@@ -36,7 +37,7 @@ def task_kind(task_file):
 
 class WholeBodyPredictor:
     def __init__(self, task_file, case, terms, add_terms=(), root=".", data_dir=None, n_points=101, progress=None,
-                 side="mean", rest_tol_m=0.002):
+                 side="mean", rest_tol_m=0.002, drop_terms=()):
         from predyn.errors import InputError
 
         self.progress = progress or (lambda m: None)
@@ -50,7 +51,12 @@ class WholeBodyPredictor:
         self.task_obj = load(task_file)
         base = self.task_obj.case(case)
         extra = [{**dict(t), "mode": "cost"} for t in add_terms]
-        overrides = {"terms": list(base["terms"]) + extra} if extra else {}
+        named = {t.get("name") for t in base["terms"] if t.get("mode") == "cost"}
+        unknown = sorted(set(drop_terms) - named)
+        if unknown:
+            raise InputError(task_file, f"cases.{case}.terms", f"drop_terms naming cost terms of the case ({sorted(n for n in named if n)})", unknown)
+        kept = [t for t in base["terms"] if not (t.get("mode") == "cost" and t.get("name") in set(drop_terms))]
+        overrides = {"terms": kept + extra} if extra or drop_terms else {}
         self.progress(f"building {self.task_obj.name}/{case}")
         self.setup = build(self.task_obj, case, root=root, progress=None, overrides=overrides, data_dir=data_dir)
         self.build_s = self.setup.build_s

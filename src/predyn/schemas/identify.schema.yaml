@@ -29,6 +29,10 @@ items:
       description: "whole body: cost terms appended to the case's terms (entries of predyn.predict.terms with a name; mode cost)"
       type: array
       items: {type: object, required: [type, name]}
+    drop_terms:
+      description: "whole body: names of the case's cost terms left out of the prediction (a fit over the task's other terms)"
+      type: array
+      items: {type: string}
     start: {$ref: "#/$defs/weights", description: "the outer loop's start (default: the default weights)"}
     default: {$ref: "#/$defs/weights", description: "the task's default weights the fit is compared with (default: the file's)"}
     train: {type: array, minItems: 1, items: {$ref: "#/$defs/reference"}}
