@@ -267,6 +267,7 @@ def main():
     args = ap.parse_args()
     rows, ref = [], {}
     out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
     runs = [(v, s) for v in args.variants.split(",") for s in [None, *range(1, args.starts)]]
     for variant, seed in runs:
         name = variant if seed is None else f"{variant}@start{seed}"
@@ -274,7 +275,6 @@ def main():
         row, ref, curves = run_variant(name, VARIANTS[variant], args.case, args.data_dir, seed, args.noise)
         row.pop("_profiles").to_parquet(out.with_name(f"{out.stem}_profiles_{name}.parquet"))
         rows.append(row)
-        out.parent.mkdir(parents=True, exist_ok=True)
         curves.assign(variant=name).to_parquet(out.with_name(f"{out.stem}_curves_{name}.parquet"))
         print(f"[ablate] {name}: J {row['objective']:.4f}, {row['optimal_iterations']} its, {row['wall_s']:.0f} s, "
               f"ZMP inside {row['zmp_inside_share']:.2f}", flush=True)
