@@ -48,6 +48,17 @@ def save_figure(fig, path, dpi=_DPI):
     return path
 
 
+def save_sagittal(fig, ax, path, title, xlabel="x, forward [m]"):
+    """Finish a sagittal view of stick figures (the ground line, equal axes, labels in m)
+    and save it (save_figure)."""
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_aspect("equal")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("y, up [m]")
+    ax.set_title(title)
+    save_figure(fig, path)
+
+
 def _dof_kinds(df, model=None):
     if model is not None:
         return {j.name: ("revolute" if j.revolute else "prismatic") for j in model.joints}

@@ -154,7 +154,7 @@ def lifting_figures(setup, ev, rows, directory):
     determinants.png (8.14) in `directory`."""
     from matplotlib.figure import Figure
 
-    from predyn.io.figures import save_figure
+    from predyn.io.figures import save_figure, save_sagittal
 
     d = Path(directory)
     d.mkdir(parents=True, exist_ok=True)
@@ -180,12 +180,8 @@ def lifting_figures(setup, ev, rows, directory):
         side = _faces(corners)["right"]
         ax.fill(side[:, 0] + dx, side[:, 1], color="C1", alpha=0.5)
         ax.text(dx, -0.12, f"{pct[k]:.0f} %", ha="center", fontsize=8)
-    ax.axhline(0.0, color="k", lw=0.8)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x, forward [m] (each snapshot shifted by 1 m)")
-    ax.set_ylabel("y, up [m]")
-    ax.set_title(f"{title} - snapshots (sagittal view, right side)")
-    save_figure(fig, d / "snapshots.png")
+    save_sagittal(fig, ax, d / "snapshots.png", f"{title} - snapshots (sagittal view, right side)",
+                  xlabel="x, forward [m] (each snapshot shifted by 1 m)")
 
     fig = Figure(figsize=(6, 5))
     ax = fig.add_subplot(111)

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from predyn.io.figures import save_figure
+from predyn.io.figures import save_figure, save_sagittal
 
 DETERMINANTS = ("hip_flexion", "knee_flexion", "ankle_dorsiflexion")
 PELVIS = (("pelvis_tilt", "pelvic tilt (anterior -)"), ("pelvis_list", "pelvic list"), ("pelvis_rotation", "pelvic rotation"))
@@ -73,12 +73,7 @@ def walking_figures(setup, ev, rows, directory):
         for c, chain in enumerate(chains):
             idx = [pnames.index(p) for p in chain if p in pnames]
             ax.plot(pos[0, idx], pos[1, idx], color=("C3" if chain[0].endswith("_r") else "C0" if chain[0].endswith("_l") else "0.3"), lw=1)
-    ax.axhline(0.0, color="k", lw=0.8)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x, forward [m]")
-    ax.set_ylabel("y, up [m]")
-    ax.set_title(f"{title} - stick diagram every 10 % of the step (right red, left blue)")
-    save_figure(fig, d / "stick.png")
+    save_sagittal(fig, ax, d / "stick.png", f"{title} - stick diagram every 10 % of the step (right red, left blue)")
 
     # determinants over a stride (left side)
     pct, curves = determinant_curves(setup, ev)
