@@ -145,7 +145,7 @@ def test_the_builder_adds_the_channels_and_the_per_foot_conditions(tmp_path):
     free where the spline reaches into the double support (u < 0.2) and zero elsewhere;
     foot_cop added for that phase; a reaction switch at each of its ends."""
     task = load_wholebody_task(_task_file(tmp_path, reaction="free", touch_down="l"))
-    s = build_wholebody_case(task, "step", root=REPO, overrides={"transcription": {"compile": "none"}})
+    s = build_wholebody_case(task, "step", root=REPO, overrides={"transcription": {"compile": "none", "control_points": 8}})
     lay = s.layout
     assert lay.extra_channels == REACTION_CHANNELS
     Me = lay.n_control
