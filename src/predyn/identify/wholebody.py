@@ -51,12 +51,13 @@ class WholeBodyPredictor:
         self.task_obj = load(task_file)
         base = self.task_obj.case(case)
         extra = [{**dict(t), "mode": "cost"} for t in add_terms]
+        drop = set(drop_terms)
         named = {t.get("name") for t in base["terms"] if t.get("mode") == "cost"}
-        unknown = sorted(set(drop_terms) - named)
-        if unknown:
-            raise InputError(task_file, f"cases.{case}.terms", f"drop_terms naming cost terms of the case ({sorted(n for n in named if n)})", unknown)
-        kept = [t for t in base["terms"] if not (t.get("mode") == "cost" and t.get("name") in set(drop_terms))]
-        overrides = {"terms": kept + extra} if extra or drop_terms else {}
+        if drop - named:
+            raise InputError(task_file, f"cases.{case}.terms", f"drop_terms naming cost terms of the case ({sorted(n for n in named if n)})",
+                             sorted(drop - named))
+        kept = [t for t in base["terms"] if not (t.get("mode") == "cost" and t.get("name") in drop)]
+        overrides = {"terms": kept + extra} if extra or drop else {}
         self.progress(f"building {self.task_obj.name}/{case}")
         self.setup = build(self.task_obj, case, root=root, progress=None, overrides=overrides, data_dir=data_dir)
         self.build_s = self.setup.build_s
