@@ -107,6 +107,42 @@ def test_support_margins_on_hand_made_polygons():
     assert min(ground.support_margins(1.5, -1.5, tri)) < 0
 
 
+def _boundary_distance(q, hull_xz, n=20001):
+    """Distance of q to a closed polygon's boundary, by sampling each edge finely."""
+    pts = []
+    for a, b in zip(hull_xz, np.roll(hull_xz, -1, axis=0)):
+        s = np.linspace(0.0, 1.0, n)[:, None]
+        pts.append(a + s * (b - a))
+    return float(np.min(np.linalg.norm(np.vstack(pts) - q, axis=1)))
+
+
+def test_hull_margin_against_scipy_hull_and_sampled_distances():
+    from scipy.spatial import ConvexHull, Delaunay
+
+    rng = np.random.default_rng(3)
+    # a two-foot double support: a heel line and a forefoot triangle, points in any order
+    # and with interior points that are no hull vertex
+    pts = np.array([[0.0, 0.05], [0.0, 0.12], [-0.45, -0.10], [-0.47, -0.16], [-0.40, -0.13], [-0.30, -0.12], [-0.2, -0.05]])
+    hull = ConvexHull(pts)
+    tri = Delaunay(pts[hull.vertices])
+    for q in rng.uniform([-0.6, -0.3], [0.15, 0.25], size=(200, 2)):
+        m = ground.hull_margin(q[0], q[1], pts[rng.permutation(len(pts))])
+        inside = tri.find_simplex(q) >= 0
+        assert (m > 0) == inside
+        if inside:
+            # inside: the smallest distance to a facet (scipy's unit outward normals)
+            expected = float(np.min(-(hull.equations[:, :2] @ q + hull.equations[:, 2])))
+        else:
+            expected = -_boundary_distance(q, pts[hull.vertices])
+        assert m == pytest.approx(expected, abs=1e-5)
+    # a line contact (two points) has no inside: minus the distance to the segment
+    assert ground.hull_margin(0.5, 0.2, [(0.0, 0.0), (1.0, 0.0)]) == pytest.approx(-0.2)
+    assert ground.hull_margin(2.0, 0.0, [(0.0, 0.0), (1.0, 0.0)]) == pytest.approx(-1.0)
+    # the hull's margin agrees with the ordered edges' where the order is the hull's
+    square = [(0.0, 0.0), (1.0, 0.0), (1.0, -1.0), (0.0, -1.0)]
+    assert ground.hull_margin(0.25, -0.5, square) == pytest.approx(min(ground.support_margins(0.25, -0.5, square)))
+
+
 def test_double_support_split_keeps_the_wrench():
     a, b = (0.1, -0.1), (0.7, 0.12)
     for zx, zz in [(0.3, 0.0), (0.65, 0.05), (0.2, -0.3)]:

@@ -102,7 +102,7 @@ def test_zmp_inside_support_polygon_at_the_constraint_points(step):
     setup, st, _ = step
     term = next(t for t in setup.terms if t.kind == "zmp_support")
     phases = {ph.name: ph for ph in setup.phases}
-    from predyn.tasks.wholebody_run import _output_function
+    from predyn.tasks.wholebody_run import _output_function, output_margin
 
     checked = set()
     for g in setup.nlp.groups:
@@ -117,7 +117,7 @@ def test_zmp_inside_support_polygon_at_the_constraint_points(step):
             out = _output_function(setup, phases[name])
             for uk in g.times[:, 0]:
                 y = setup.layout.node_matrix([uk]) @ st["optimal"]["x"]
-                margin = np.asarray(out(y, st["optimal"]["p"])[10]).item()
+                margin = output_margin([np.asarray(v) for v in out(y, st["optimal"]["p"])])
                 assert margin >= (0.0 if sw else term.min_margin) - 1e-7, (uk, name, margin)
                 checked.add((name, round(float(uk), 9)))
     # every phase is held at both ends (the ZMP is continuous, the polygon jumps); the

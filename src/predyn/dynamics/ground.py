@@ -123,3 +123,48 @@ def order_counter_clockwise(points_xz):
     c = p.mean(axis=0)
     ang = np.arctan2(p[:, 1] - c[1], p[:, 0] - c[0])
     return list(np.argsort(-ang))
+
+
+def hull_margin(zx, zz, points_xz):
+    """Signed distance (m) of the point (zx, zz) inside the convex hull of the contact
+    points `points_xz` ((K, 2) x, z in m; numpy): the support polygon by its definition,
+    whatever order a task fixed for its edges. Positive inside: the smallest distance to
+    a hull edge; negative outside: minus the distance to the hull. A hull of two points
+    (a line contact) or one has no inside: minus the distance to that segment or point."""
+    p = np.unique(np.asarray(points_xz, float).reshape(-1, 2), axis=0)
+    hull = _hull_counter_clockwise(p)
+    q = np.array([zx, zz], float)
+    if len(hull) >= 3:
+        m = min(edge_margin(zx, zz, hull[i], hull[(i + 1) % len(hull)]) for i in range(len(hull)))
+        if m >= 0.0:
+            return float(m)
+    # outside (or no area): the distance to the nearest point of the hull's boundary
+    edges = [(hull[i], hull[(i + 1) % len(hull)]) for i in range(len(hull))] if len(hull) > 1 else [(hull[0], hull[0])]
+    return -min(_segment_distance(q, a, b) for a, b in edges)
+
+
+def _segment_distance(q, a, b):
+    ab = b - a
+    s = 0.0 if not ab.any() else float(np.clip((q - a) @ ab / (ab @ ab), 0.0, 1.0))
+    return float(np.linalg.norm(q - (a + s * ab)))
+
+
+def _hull_counter_clockwise(p):
+    """Convex hull of 2-D points (K, 2), counter-clockwise seen from +Y (Andrew's
+    monotone chain; collinear points dropped)."""
+    if len(p) <= 2:
+        return list(p)
+    p = p[np.lexsort((p[:, 1], p[:, 0]))]
+    # cross > 0: a left turn in (x, z) axes, which seen from +Y (Z right, X forward) is
+    # clockwise; build the (x, z)-counter-clockwise hull, then reverse it
+    cross = lambda o, a, b: (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])  # noqa: E731
+    lower, upper = [], []
+    for pt in p:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], pt) <= 0:
+            lower.pop()
+        lower.append(pt)
+    for pt in p[::-1]:
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], pt) <= 0:
+            upper.pop()
+        upper.append(pt)
+    return (lower[:-1] + upper[:-1])[::-1]

@@ -138,21 +138,35 @@ def _output_function(setup, phase):
             rows += [ca.SX.zeros(3), ca.SX.zeros(2) * np.nan]
     order = next((t.order for t in setup.terms if t.kind == "zmp_support"), None)
     cop = next((t for t in setup.terms if t.kind == "foot_cop"), None)
+    hull = ca.SX(0, 1)  # the contact points' (x, z), where the margin is the ZMP's in their hull
     if cop is not None and phase.free_reaction:
         # a free double support: each loaded foot's centre of pressure in its own contact
         # (the union polygon's vertex order, fixed at the nominal stance, need not be its
         # hull when the feet turn)
         margin = cop.margin_m(d)
     elif order and phase.supports:
-        verts = [(d.position(n)[0], d.position(n)[2]) for n in order[phase.name]]
-        margin = ca.mmin(ca.vertcat(*ground.support_margins(zx, zz, verts)))
+        # the check is against the support polygon by its definition, the convex hull of
+        # the phase's contact points (evaluate_grid): the NLP's edges, in an order fixed at
+        # the nominal stance, bound a region inside it (and at a heel strike the ZMP is
+        # held in the smaller polygon of the phase that ends)
+        margin = ca.SX(np.nan)
+        hull = ca.vertcat(*[ca.vertcat(d.position(n)[0], d.position(n)[2]) for n in phase.contact_points])
     elif cop is not None and phase.supports:
         # feet at two heights: the smallest margin of a foot's centre of pressure in its foot
         margin = ca.mmin(cop.value([d]))
     else:
         margin = ca.SX(np.nan)
-    outs = [d.q, d.qd, d.qdd, d.tau, d.tau_raw, *rows, ca.vertcat(zx, zz), margin, d.com, d.tau_passive, d.zmp_plane]
+    outs = [d.q, d.qd, d.qdd, d.tau, d.tau_raw, *rows, ca.vertcat(zx, zz), margin, d.com, d.tau_passive, d.zmp_plane, hull]
     return ca.Function(f"out_{phase.name}", [y, p], outs)
+
+
+def output_margin(vals):
+    """The balance margin (m) of one node from the values of its _output_function: the
+    ZMP's in the convex hull of the phase's contact points where the phase has a ZMP
+    polygon, else the function's own margin (a foot's centre of pressure in its foot)."""
+    if vals[14].size:
+        return ground.hull_margin(float(vals[9][0, 0]), float(vals[9][1, 0]), np.asarray(vals[14]).reshape(-1, 2))
+    return float(np.asarray(vals[10]).item())
 
 
 NO_ZMP_BELOW_BW = 0.01  # vertical reaction (body weights) below which a point has no ZMP
@@ -175,7 +189,7 @@ def evaluate_grid(setup, x, p, n_points):
     # a ZMP needs a vertical reaction: below 1 % of body weight (a flight, the instant of
     # touch-down from one) it is undefined, NaN
     fy = stack(5)[1] + stack(7)[1]
-    zmp, margin = stack(9), stack(10).ravel()
+    zmp, margin = stack(9), np.array([output_margin(c) for c in cols])
     off = fy < NO_ZMP_BELOW_BW * setup.body.mass * setup.body.gravity
     zmp[:, off], margin[off] = np.nan, np.nan
     return {"t": u * lay.duration, "q": stack(0), "qd": stack(1), "qdd": stack(2), "tau": stack(3), "tau_raw": stack(4),
