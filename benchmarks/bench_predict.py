@@ -1,8 +1,7 @@
 """Wall time of the benchmark solves: build, feasible and optimal stages (median of 5).
 
-Also compares the NLP builds and Hessian options on the same cases, in the same process:
-the assembled per-node NLP (the task files' engine) and the MX build with expand (MX -> SX)
-or not, exact Hessian or limited-memory BFGS.
+The cases are built on the assembled per-node NLP, the one engine (the MX build it was
+compared with here is now the tests' oracle, tests/mx_problem.py).
 
     .venv/bin/python benchmarks/bench_predict.py [--repeats 5] [--quick]
 
@@ -27,23 +26,12 @@ from predyn.tasks.run import run_feasible, run_optimal  # noqa: E402
 CASES = [("pendulum.yaml", c) for c in ("case1_effort", "case1_minmax", "case1_mintime", "case1_constant", "case2_effort",
                                           "case2_minmax", "case3_effort", "case3_minmax", "case4_effort", "case4_minmax")]
 CASES += [("arm2_time_optimal.yaml", "time_optimal"), ("arm2_lift.yaml", "lift")]
-VARIANTS = {
-    "assembled per-node NLP (task files)": ({"engine": "assembled"}, {}),
-    "MX, expand, exact Hessian": ({"engine": "mx", "expand": True}, {}),
-    "MX, no expand, exact Hessian": ({"engine": "mx", "expand": False}, {}),
-    "MX, expand, limited-memory Hessian": ({"engine": "mx", "expand": True}, {"ipopt.hessian_approximation": "limited-memory"}),
-}
+VARIANTS = {"assembled per-node NLP (task files)": ({}, {})}
 
 
 def one(spec, case, trc, opts):
     t0 = time.perf_counter()
-    setup = build_case(spec, case, root=REPO, overrides={"transcription": trc})
-    if opts:
-        from predyn.predict.problem import Problem
-
-        pb = setup.problem
-        setup.problem = Problem(setup.transcription, pb.objectives, pb.constraints, options=opts, expand=trc["expand"])
-        setup.problem.warm_start_from_flat(pb.pack_x(), pb.pack_p())
+    setup = build_case(spec, case, root=REPO, overrides={"transcription": trc} if trc else None)
     build = time.perf_counter() - t0
     first, r1 = run_feasible(setup)
     sol, r2 = run_optimal(setup, first.x_flat, first.success, first.status)

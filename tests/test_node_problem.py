@@ -1,5 +1,6 @@
 """The small tasks on the assembled per-node engine (predyn.predict.node_problem) against
-the MX Problem of the same case: same variables, constraints, optimum and profiles."""
+an independent build of the same case as one MX graph (tests/mx_problem.py, the tests'
+oracle): same variables, constraints, optimum and profiles."""
 
 from __future__ import annotations
 
@@ -7,11 +8,11 @@ import numpy as np
 import pytest
 
 from predyn.predict.node_problem import NodeProblem
-from predyn.predict.problem import Problem
 from predyn.tasks import build_case, load_task
 from predyn.tasks.run import run_feasible, run_optimal, solution_profiles
 
 from conftest import REPO
+from mx_problem import MXProblem
 
 TASKS = REPO / "config" / "tasks"
 
@@ -19,8 +20,8 @@ TASKS = REPO / "config" / "tasks"
 def _both(task, case, **trc):
     spec = load_task(TASKS / task)
     out = {}
-    for engine in ("mx", "assembled"):
-        setup = build_case(spec, case, root=REPO, overrides={"transcription": {"engine": engine, **trc}})
+    for engine, nlp in (("mx", MXProblem), ("assembled", NodeProblem)):
+        setup = build_case(spec, case, root=REPO, overrides={"transcription": trc}, nlp=nlp)
         first, r1 = run_feasible(setup)
         sol, r2 = run_optimal(setup, first.x_flat, first.success, first.status)
         out[engine] = (setup, sol, r2, solution_profiles(setup, sol, 101))
@@ -32,7 +33,7 @@ def _both(task, case, **trc):
 def test_assembled_engine_equals_mx_engine(task, case):
     both = _both(task, case, control_points=10)
     (sm, solm, rm, pm), (sa, sola, ra, pa) = both["mx"], both["assembled"]
-    assert isinstance(sm.problem, Problem) and isinstance(sa.problem, NodeProblem)
+    assert isinstance(sm.problem, MXProblem) and isinstance(sa.problem, NodeProblem)
     assert ra["success"] and rm["success"]
     assert (ra["n_variables"], ra["n_constraints"]) == (rm["n_variables"], rm["n_constraints"])
     assert sola.T == pytest.approx(solm.T, rel=1e-8)
@@ -53,7 +54,7 @@ def test_torque_variables_on_the_assembled_engine_equal_the_mx_build():
     torque spline meets the inverse dynamics at the Greville abscissae."""
     both = _both("arm2_lift.yaml", "lift", control_points=8, torque_variables=True)
     (sm, solm, rm, pm), (sa, sola, ra, pa) = both["mx"], both["assembled"]
-    assert isinstance(sm.problem, Problem) and isinstance(sa.problem, NodeProblem)
+    assert isinstance(sm.problem, MXProblem) and isinstance(sa.problem, NodeProblem)
     assert sa.problem.layout.extra_channels == sa.model.ndof and ra["success"] and rm["success"]
     n_ctrl = sa.transcription.spline.n_control
     plain = build_case(load_task(TASKS / "arm2_lift.yaml"), "lift", root=REPO, overrides={"transcription": {"control_points": 8}})

@@ -6,7 +6,7 @@ description: >
 source: "Xiang, Arora, Abdel-Malek (2019), sec. 4.8, eqs. 4.99-4.100"
 model: config/models/arm2.yaml
 angle_unit: rad
-transcription: {control_points: 16, between: 4, gauss: 4, engine: assembled}
+transcription: {control_points: 16, between: 4, gauss: 4}
 torque_limits: 10.0
 loads:
   - {name: hand_load, point: hand, force: [0.0, -10.0, 0.0]}

@@ -7,7 +7,7 @@ source: "Xiang, Arora, Abdel-Malek (2019), sec. 4.7, eq. 4.98"
 model: config/models/arm2.yaml
 angle_unit: rad
 gravity: [0.0, 0.0, 0.0]
-transcription: {control_points: 32, between: 2, gauss: 4, engine: assembled}
+transcription: {control_points: 32, between: 2, gauss: 4}
 torque_limits: 10.0
 output: {profile_points: 201}
 cases:

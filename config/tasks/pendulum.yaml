@@ -11,7 +11,7 @@ truth:
   torque: {amplitude: [0.1], omega: [5.0]}
   q0: [0.0]
   qd0: [0.0]
-transcription: {control_points: 12, between: 3, gauss: 4, engine: assembled}
+transcription: {control_points: 12, between: 3, gauss: 4}
 constraints:
   - {type: joint_limits, lower: [-6.283185307179586], upper: [3.141592653589793]}
 # book eq. 5.34: -10 <= tau <= 10 N m

@@ -1,7 +1,8 @@
-"""The NLP: objectives and constraints over one Transcription, built once and solved with
-IPOPT (exact derivatives). The physical objective is multiplied by an NLP parameter
-`objective_weight` (0 in the feasibility stage) and divided by `objective_scale`
-(its value at the warm start), so both stages share one build.
+"""What the small tasks' NLP (predyn.predict.node_problem.NodeProblem) shares with any
+build over one Transcription: the packing of its variables and parameters, the two-stage
+solve and warm starts, and the Solution of one solve. The physical objective is multiplied
+by an NLP parameter `objective_weight` (0 in the feasibility stage) and divided by
+`objective_scale` (its value at the warm start), so both stages share one build.
 """
 
 from __future__ import annotations
@@ -9,11 +10,8 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
-import casadi as ca
 import numpy as np
 
-from predyn.predict.cache import active_cache
-from predyn.predict.solver import cached_solver, ipopt_options, nlp_solver
 
 
 @dataclass
@@ -37,17 +35,10 @@ class Solution:
         return float(self.extra["T"])
 
 
-def _scale_column(rows):
-    """(n, 1) MX of a ConstraintRows' scale (a number, a DM or an MX of parameters)."""
-    sc = rows.scale if isinstance(rows.scale, ca.MX) else ca.MX(ca.DM(rows.scale))
-    sc = ca.vec(sc)
-    return ca.repmat(sc, rows.n, 1) if sc.numel() == 1 and rows.n != 1 else sc
-
-
 class TranscriptionPacking:
     """Packing of a Transcription's variables and parameters into the flat vectors of an
-    NLP, and warm starts from a solution: shared by both NLP builds over a Transcription
-    (Problem here; predyn.predict.node_problem.NodeProblem, the assembled per-node NLP).
+    NLP, and warm starts from a solution: the base of predyn.predict.node_problem.NodeProblem
+    (the assembled per-node NLP) and of the tests' one-graph MX build (tests/mx_problem.py).
     Needs `tr`, `objectives`, `lbg`, `ubg`, `progress`, `values(x_flat, p_flat)` and
     `_run_solver(x0, p, lbx, ubx, stage)` -> (x, stats with return_status, success,
     iter_count)."""
@@ -137,60 +128,3 @@ class TranscriptionPacking:
         for _, obj in self.objectives:
             obj.warm_start(self.tr, vals)
         return self.pack_x()
-
-
-class Problem(TranscriptionPacking):
-    """min sum_k w_k J_k  s.t. constraints, over one transcription.
-
-    objectives: list of (weight, Objective); constraints: list of Constraint objects.
-    options: extra CasADi/IPOPT options (merged over predict.solver.IPOPT_DEFAULTS); `expand` (default True)
-    turns the MX graph into SX before the solver is created (faster evaluation for small
-    models, slower build for large ones). cache_dir: reuse a compiled solver of the same
-    NLP from that directory (predyn.predict.cache; default: the enclosing
-    `nlp_cache(...)` block, else none); `cache_info` tells hit / miss.
-    """
-
-    def __init__(self, tr, objectives, constraints, options=None, expand=True, progress=None, cache_dir=None):
-        t0 = time.perf_counter()
-        self.tr, self.objectives, self.constraints = tr, list(objectives), list(constraints)
-        self.progress = progress or (lambda msg: None)
-        w = tr.add_parameter("objective_weight", (1, 1), 1.0)
-        s = tr.add_parameter("objective_scale", (1, 1), 1.0)
-        j_phys = ca.MX(0.0)
-        rows = list(tr.dynamics_rows())
-        for weight, obj in self.objectives:
-            j_phys = j_phys + weight * obj.expression(tr)
-            rows.extend(obj.constraints(tr))
-        for con in self.constraints:
-            rows.extend(con.rows(tr))
-        self.rows = rows
-        self.x = ca.vertcat(*[ca.vec(v.sym) for v in tr.variables])
-        self.p = ca.vertcat(*[ca.vec(p.sym) for p in tr.parameters])
-        g = ca.vertcat(*[r.expr for r in rows]) if rows else ca.MX(0, 1)
-        scale = ca.vertcat(*[_scale_column(r) for r in rows]) if rows else ca.MX(0, 1)
-        self.lbg = np.concatenate([r.bounds()[0] for r in rows]) if rows else np.zeros(0)
-        self.ubg = np.concatenate([r.bounds()[1] for r in rows]) if rows else np.zeros(0)
-        self.n_variables, self.n_constraints = int(self.x.numel()), int(g.numel())
-        opts = ipopt_options(options or {}, {"expand": expand})  # the shared defaults as they are
-        nlp = {"x": self.x, "p": self.p, "f": w * j_phys / s, "g": g}
-        self.progress(f"building NLP: {self.n_variables} variables, {self.n_constraints} constraints")
-        cache = cache_dir if cache_dir is not None else active_cache()
-        if cache is None:
-            self.solver, self.cache_info = nlp_solver("predyn", nlp, opts), None
-        else:
-            self.solver, self.cache_info = cached_solver("predyn", nlp, opts, cache, self.progress)
-        cg, cc = tr.constraint_grid, tr.quadrature_grid
-        self.evaluate = ca.Function(
-            "evaluate",
-            [self.x, self.p],
-            [j_phys, g, scale, ca.MX(tr.T), cg.tau, cc.tau],
-            ["x", "p"],
-            ["J", "g", "scale", "T", "tau_constraint", "tau_quadrature"],
-        )
-        self.build_s = time.perf_counter() - t0
-        self.progress(f"built in {self.build_s:.2f} s")
-
-    def _run_solver(self, x0f, pf, lbx, ubx, stage):
-        """One IPOPT run: (final flat x, solver stats)."""
-        res = self.solver(x0=x0f, p=pf, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=self.ubg)
-        return np.asarray(res["x"]).ravel(), self.solver.stats()

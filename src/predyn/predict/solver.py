@@ -1,8 +1,8 @@
 """The one place that builds IPOPT solvers (issue 18, "one engine").
 
-Every solver of predyn (the small engine's Problem, the whole-body AssembledNLP, the
-posture problems, the lifting task's static posture, motion-capture IK, the task files'
-option check) is created by `nlp_solver` / `cached_solver` here, from options merged by
+Every solver of predyn (the assembled engine's AssembledNLP, the posture problems, the
+lifting task's static posture, motion-capture IK, the task files' option check) is
+created by `nlp_solver` here, from options merged by
 `ipopt_options` over one set of defaults, `IPOPT_DEFAULTS`. A caller passes only what it
 does differently; `None` as a value removes a default (IPOPT's own setting applies
 then), so a caller that never set e.g. `constr_viol_tol` keeps IPOPT's own value.
@@ -14,7 +14,6 @@ accepted and flattened (CasADi reads both the same way).
     opts = ipopt_options(max_iter=300, mu_strategy=None)      # IPOPT names as keywords
     opts = ipopt_options({"error_on_fail": False}, {"ipopt": task_ipopt})
     solver = nlp_solver("name", {"x": x, "f": f, "g": g}, opts)
-    solver, info = cached_solver("name", nlp, opts, cache_dir)  # compiled cache (cache.py)
 """
 
 from __future__ import annotations
@@ -23,9 +22,7 @@ from collections.abc import Mapping
 
 import casadi as ca
 
-from predyn.predict.cache import cached_build
-
-__all__ = ["IPOPT_DEFAULTS", "QUIET", "cached_solver", "flat_options", "ipopt_option_error", "ipopt_options", "nlp_solver"]
+__all__ = ["IPOPT_DEFAULTS", "QUIET", "flat_options", "ipopt_option_error", "ipopt_options", "nlp_solver"]
 
 PLUGIN = "ipopt"
 
@@ -78,22 +75,10 @@ def _nlpsol(name, nlp, options):
     return ca.nlpsol(name, PLUGIN, nlp, options)
 
 
-def nlp_solver(name, nlp, options=None, cache=None, progress=None):
+def nlp_solver(name, nlp, options=None):
     """IPOPT solver `name` of `nlp` ({"x", "f"} and optionally "p", "g") with exactly
-    `options` (build them with ipopt_options; None: IPOPT_DEFAULTS). cache: a CacheConfig
-    or directory of the compiled-NLP cache (predyn.predict.cache; nlp needs "p" and "g"
-    then), or None to build in memory."""
-    options = ipopt_options() if options is None else options
-    if cache is None:
-        return _nlpsol(name, nlp, options)
-    return cached_solver(name, nlp, options, cache, progress)[0]
-
-
-def cached_solver(name, nlp, options, cache, progress=None):
-    """nlp_solver through the compiled cache `cache` (a CacheConfig or a directory):
-    returns (solver, info) with info = {"cache": "hit" | "miss" | "busy" | "off" |
-    "error", "key", "entry", "detail"} (see predyn.predict.cache.cached_build)."""
-    return cached_build(cache, nlp, options, lambda lib_or_nlp, opts: _nlpsol(name, lib_or_nlp, opts), plugin=PLUGIN, progress=progress)
+    `options` (build them with ipopt_options; None: IPOPT_DEFAULTS)."""
+    return _nlpsol(name, nlp, ipopt_options() if options is None else options)
 
 
 def ipopt_option_error(ipopt):

@@ -54,10 +54,6 @@ $defs:
       control_points: {type: integer, minimum: 4}
       between: {type: integer, minimum: 0, description: "constraint points inside each knot interval"}
       gauss: {type: integer, minimum: 1, description: "quadrature nodes per knot interval"}
-      expand: {type: boolean, description: "expand the MX graph to SX before solving"}
-      engine:
-        enum: [mx, assembled]
-        description: "the NLP build: assembled (default; per-node SX functions, predict.node_problem) or mx (one MX graph, predict.problem: the reference build)"
       torque_variables:
         type: boolean
         description: "torques as B-spline variables tied by tau - ID = 0 at the Greville abscissae (book 5.2)"

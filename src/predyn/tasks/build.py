@@ -1,4 +1,4 @@
-"""Assemble one case of a task into a Problem: model, dynamics with the task's loads,
+"""Assemble one case of a task into its NLP: model, dynamics with the task's loads,
 transcription, objective terms and constraints, and the initial guess."""
 
 from __future__ import annotations
@@ -15,7 +15,6 @@ from predyn.model import load_model
 from predyn.predict import constraints as C
 from predyn.predict import objectives as O
 from predyn.predict.node_problem import NodeProblem
-from predyn.predict.problem import Problem
 from predyn.predict.transcription import LoadSpec, Transcription
 from predyn.tasks.spec import angle_factor, load_task
 from predyn.tasks.reference import task_truth
@@ -26,7 +25,7 @@ class CaseSetup:
     spec: object
     case: dict
     model: object
-    problem: Problem
+    problem: NodeProblem
     transcription: Transcription
     truth: object | None
     nominal_T: float
@@ -84,14 +83,14 @@ def _terms(case, torque_limits, path, weight_parameters=False):
     return out
 
 
-def build_case(task, case_name, root=".", progress=None, overrides=None, weight_parameters=False):
-    """Build the Problem of one case. task: a TaskSpec or a task file path; root: project
-    directory the model path is relative to; overrides: dict merged over the case (e.g.
-    {"transcription": {...}} for a convergence study); weight_parameters: each term's weight
-    an NLP parameter `cost_weight:<type>` (predyn.identify's inner solves). The case's
-    `transcription.engine`: "assembled" (default) builds the assembled per-node NLP
-    (predyn.predict.node_problem), "mx" the MX one (the reference build the tests compare
-    it with)."""
+def build_case(task, case_name, root=".", progress=None, overrides=None, weight_parameters=False, nlp=NodeProblem):
+    """Build the NLP of one case on the assembled per-node engine
+    (predyn.predict.node_problem.NodeProblem). task: a TaskSpec or a task file path; root:
+    project directory the model path is relative to; overrides: dict merged over the case
+    (e.g. {"transcription": {...}} for a convergence study); weight_parameters: each term's
+    weight an NLP parameter `cost_weight:<type>` (predyn.identify's inner solves). nlp:
+    the class built over the Transcription, objectives and constraints (the tests pass a
+    second, independent build of the same NLP as their oracle)."""
     spec = task if hasattr(task, "cases") else load_task(task, root=root)
     case = dict(spec.case(case_name))
     for k, v in (overrides or {}).items():
@@ -143,11 +142,7 @@ def build_case(task, case_name, root=".", progress=None, overrides=None, weight_
     if torque_limits is not None:
         cons.append(C.TorqueLimits(magnitude=tuple(torque_limits)))
     terms = _terms(case, torque_limits, spec.path, weight_parameters)
-    if trc.get("engine", "assembled") == "assembled":
-        # the assembled per-node NLP (issue 18); the MX Problem is the reference build
-        problem = NodeProblem(tr, terms, cons, progress=progress)
-    else:
-        problem = Problem(tr, terms, cons, expand=trc.get("expand", True), progress=progress)
+    problem = nlp(tr, terms, cons, progress=progress)
     setup = CaseSetup(spec, case, model, problem, tr, truth, nominal, torque_limits, q_start, q_end, scale)
     set_initial_guess(setup, case.get("initial", {}))
     return setup
