@@ -92,6 +92,8 @@ VARIANTS = {
     # the cost's Gauss-Newton Hessian (as lifting: J_r^T J_r of the effort's residuals,
     # the constraints' curvature kept exact)
     "gauss_newton": {"transcription": {"cost_hessian": "gauss_newton"}},
+    # the optimal stage's tolerance 1e-8 -> 1e-6 (the tail of its iterations)
+    "opt_tol_1e-6": {"ipopt_optimal": {"tol": 1.0e-6, "constr_viol_tol": 1.0e-8}},
 }
 _TERMS = yaml.safe_load((REPO / "config" / "tasks" / "walking.yaml").read_text())["terms"]
 _LIMITS = lambda t: t["type"] == "joint_torques" and t.get("mode") == "path"  # noqa: E731

@@ -25,3 +25,24 @@ identify:
     test:
       - {schwartz2008: Free}
     optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 40}
+  # The same joint-group efforts and a pelvis held facing forward (a dof_value cost, the
+  # integral of the pelvis's rotation squared): with the group weights above the pelvis still
+  # turns +-34 deg (Schwartz: +-4.4; docs/realism.md: no physics term of the torque model
+  # limits it, a turn that costs no torque lengthens the step at the pelvis). Whether such a
+  # criterion belongs in the cost, and how much, is asked of the training walk; "default" in
+  # its fit table is the task's cost as it is (the weights above, no pelvis term).
+  #   tools/run.sh results/identify/walking/walking_groups_pelvis_subject01/weights.parquet --configfile config/identify_walking_groups.yaml
+  - name: walking_groups_pelvis_subject01
+    description: "walking step: effort + hip, knee and trunk efforts + pelvis rotation, fitted to subject01_walk1, tested on Schwartz 2008 Free"
+    task: config/tasks/walking.yaml
+    case: step
+    terms: [joint_torques, effort_hip, effort_knee, effort_trunk, pelvis_rotation]
+    add_terms:
+      - {type: dof_value, name: pelvis_rotation, dof: pelvis_rotation, value: 0.0, unit: deg, weight: 0.0}
+    default: {joint_torques: 0.171542, effort_hip: 0.380855, effort_knee: 0.425613, effort_trunk: 0.021990, pelvis_rotation: 0.0}
+    start: {joint_torques: 0.16, effort_hip: 0.36, effort_knee: 0.40, effort_trunk: 0.02, pelvis_rotation: 0.06}
+    train:
+      - {trial: subject01_walk1}
+    test:
+      - {schwartz2008: Free}
+    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 40}
