@@ -16,8 +16,8 @@ identify:
     description: "walking step: effort + pelvis rotation and list, fitted to subject01_walk1, tested on Schwartz 2008 Free"
     task: config/tasks/walking.yaml
     case: step
-    # over the book's effort alone, as this fit was made: the task's joint-group efforts left out
-    drop_terms: [effort_hip, effort_knee, effort_trunk]
+    # over the book's effort alone, as this fit was made: the task's joint-group efforts and pelvis term left out
+    drop_terms: [effort_hip, effort_knee, effort_trunk, pelvis_rotation]
     terms: [joint_torques, pelvis_rotation, pelvis_list]
     add_terms:
       # a pelvis held facing forward and level (a stability criterion of the head-arms-trunk

@@ -8,8 +8,8 @@
 # of the hips, knees and trunk over it (the task's terms effort_hip, effort_knee,
 # effort_trunk: joint_torques over those DOFs only; each divided by its value at the
 # feasible solution, book eq. 8.19), so raising one makes that group dearer against the
-# ankles and arms. Its result is the task's weights (config/tasks/walking.yaml); "default"
-# in its fit table is the effort alone. Opt in, over the default config:
+# ankles and arms. Its result was the task's weights until the pelvis term (the second
+# entry) joined them; "default" in its fit table is the effort alone. Opt in, over the default config:
 #   tools/run.sh results/identify/walking/walking_groups_subject01/weights.parquet --configfile config/identify_walking_groups.yaml
 # Train: the processed subject01 walk (its mean gait cycle); test: Schwartz 2008 Free (never fitted).
 identify:
@@ -17,6 +17,8 @@ identify:
     description: "walking step: effort + hip, knee and trunk efforts, fitted to subject01_walk1, tested on Schwartz 2008 Free"
     task: config/tasks/walking.yaml
     case: step
+    # as this fit was made: without the task's pelvis term (identified after it, below)
+    drop_terms: [pelvis_rotation]
     terms: [joint_torques, effort_hip, effort_knee, effort_trunk]
     default: {joint_torques: 1.0, effort_hip: 0.0, effort_knee: 0.0, effort_trunk: 0.0}
     start: {joint_torques: 0.4, effort_hip: 0.2, effort_knee: 0.2, effort_trunk: 0.2}
@@ -30,15 +32,16 @@ identify:
   # turns +-34 deg (Schwartz: +-4.4; docs/realism.md: no physics term of the torque model
   # limits it, a turn that costs no torque lengthens the step at the pelvis). Whether such a
   # criterion belongs in the cost, and how much, is asked of the training walk; "default" in
-  # its fit table is the task's cost as it is (the weights above, no pelvis term).
+  # its fit table is the task's cost as it was (the weights above, no pelvis term). Its
+  # result is the task's cost now (docs/realism.md, "The pelvis's rotation in the cost").
   #   tools/run.sh results/identify/walking/walking_groups_pelvis_subject01/weights.parquet --configfile config/identify_walking_groups.yaml
   - name: walking_groups_pelvis_subject01
     description: "walking step: effort + hip, knee and trunk efforts + pelvis rotation, fitted to subject01_walk1, tested on Schwartz 2008 Free"
     task: config/tasks/walking.yaml
     case: step
     terms: [joint_torques, effort_hip, effort_knee, effort_trunk, pelvis_rotation]
-    add_terms:
-      - {type: dof_value, name: pelvis_rotation, dof: pelvis_rotation, value: 0.0, unit: deg, weight: 0.0}
+    # the task's pelvis_rotation term (config/tasks/walking.yaml) is this fit's result; it
+    # was run with the term added here (add_terms, weight 0) before the task had it
     default: {joint_torques: 0.171542, effort_hip: 0.380855, effort_knee: 0.425613, effort_trunk: 0.021990, pelvis_rotation: 0.0}
     start: {joint_torques: 0.16, effort_hip: 0.36, effort_knee: 0.40, effort_trunk: 0.02, pelvis_rotation: 0.06}
     train:

@@ -10,8 +10,8 @@ identify:
     description: "walking step: effort + mechanical energy + head stability, fitted to subject01_walk1, tested on Schwartz 2008 Free"
     task: config/tasks/walking.yaml
     case: step
-    # over the book's effort alone, as this fit was made: the task's joint-group efforts left out
-    drop_terms: [effort_hip, effort_knee, effort_trunk]
+    # over the book's effort alone, as this fit was made: the task's joint-group efforts and pelvis term left out
+    drop_terms: [effort_hip, effort_knee, effort_trunk, pelvis_rotation]
     terms: [joint_torques, mechanical_energy, head_stability]
     add_terms:
       - {type: mechanical_energy, name: mechanical_energy, weight: 0.0}

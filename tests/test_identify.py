@@ -343,8 +343,10 @@ def test_drop_terms_leave_the_named_cost_terms_out_of_the_prediction(monkeypatch
         return NS(terms=cost, build_s=0.0)
 
     monkeypatch.setattr(wb, "build_wholebody_case", stub_build)
-    groups = ["effort_hip", "effort_knee", "effort_trunk"]
     task = REPO / "config/tasks/walking.yaml"
+    # the task's named cost terms beside its effort (joint-group efforts, the pelvis term)
+    groups = [t["name"] for t in wb.load_wholebody_task(task).case("step")["terms"] if t.get("mode") == "cost" and t.get("name")]
+    assert len(groups) >= 3
     full = WholeBodyPredictor(task, "step", ["joint_torques", *groups])
     assert [t.name for t in full.setup.terms] == ["joint_torques", *groups]
     alone = WholeBodyPredictor(task, "step", ["joint_torques"], drop_terms=groups)

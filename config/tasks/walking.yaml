@@ -7,8 +7,8 @@ description: >
   wrist-hip self-avoidance, symmetry between 0 and T, knee flexion 60 +- 5 deg at
   mid-swing, the start foot positions for the step length. Feasibility first from the
   neutral posture (J = constant), then dynamic effort (eq. 7.26, normalised) with the
-  efforts of the hips, knees and trunk beside it, their weights identified on a measured
-  walk (rule identify).
+  efforts of the hips, knees and trunk and the pelvis's rotation beside it, their weights
+  identified on a measured walk (rule identify).
 source: "Xiang, Arora, Abdel-Malek (2019), ch. 7 (7.6-7.11); FORMULATION.md sec. 4, 9"
 model: config/models/wholebody.yaml
 # book 7.4.1: wrists, clavicles, neck and two spine joints frozen, 38 active DOFs. The
@@ -86,18 +86,22 @@ loads:
 # and the hip and knee moments with it (docs/realism.md, "The discretisation's
 # convergence"); 8 were not converged
 transcription: {control_points: 12, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: gcc}
-# the cost: the effort over every actuated DOF and the efforts of the hips, knees and
-# trunk (each joint_torques over those DOFs), each divided by its value at the feasible
-# solution (normalise_objectives, book eq. 8.19). Weights identified on subject01_walk1
-# at 12 control points, Schwartz 2008 held out (config/identify_walking_groups.yaml;
-# docs/realism.md, "Joint-group efforts identified"): the measured walk pays more of its
-# effort at the ankle and less at the hip than the effort alone predicts
+# the cost: the effort over every actuated DOF, the efforts of the hips, knees and trunk
+# (each joint_torques over those DOFs) and the pelvis's rotation (the integral of its angle
+# squared, a pelvis held facing forward), each divided by its value at the feasible
+# solution (normalise_objectives, book eq. 8.19). Weights identified on subject01_walk1 at
+# 12 control points, Schwartz 2008 held out (config/identify_walking_groups.yaml, entry
+# walking_groups_pelvis_subject01; docs/realism.md, "The pelvis's rotation in the cost").
+# No physics term of this torque-driven model limits the pelvis's turn (ablations in
+# docs/realism.md: it costs no torque and lengthens the step at the pelvis); the pelvis
+# term stands for what does in people, with the size the training walk asks of it
 normalise_objectives: true
 terms:
-  - {type: joint_torques, mode: cost, normalise: true, weight: 0.171542}
-  - {type: joint_torques, mode: cost, normalise: true, name: effort_hip, dofs: ["hip_*"], weight: 0.380855}
-  - {type: joint_torques, mode: cost, normalise: true, name: effort_knee, dofs: ["knee_*"], weight: 0.425613}
-  - {type: joint_torques, mode: cost, normalise: true, name: effort_trunk, dofs: ["spine*", "neck*"], weight: 0.021990}
+  - {type: joint_torques, mode: cost, normalise: true, weight: 0.192027}
+  - {type: joint_torques, mode: cost, normalise: true, name: effort_hip, dofs: ["hip_*"], weight: 0.416450}
+  - {type: joint_torques, mode: cost, normalise: true, name: effort_knee, dofs: ["knee_*"], weight: 0.269124}
+  - {type: joint_torques, mode: cost, normalise: true, name: effort_trunk, dofs: ["spine*", "neck*"], weight: 0.075521}
+  - {type: dof_value, mode: cost, name: pelvis_rotation, dof: pelvis_rotation, value: 0.0, unit: deg, weight: 0.046877}
   # torque limits at the spline's knots and the phase ends (`grid: knots`), not at the 4
   # Gauss points per interval: 1225 of the step's 1888 rows were these, and none binds
   # between knots (bench_walking.py, variant torque_limits_everywhere: 0.29 -> 0.21 s per
