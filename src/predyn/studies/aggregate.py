@@ -186,7 +186,7 @@ tr.fail td {{ background: #fde2e2; }}
 <p>peak_tau_*: max |tau| over the optimal motion (NaN when the optimal stage failed; iterate_T and
 iterate_peak_tau_* are the failed last iterate's, for diagnosis only); solve_s: both stages;
 timing_cost_ratio = (build_s + solve_s) / solve_s (a timing: differs between runs);
-nlp_cache: compiled-solver cache hit / miss of the case's job. Red rows: the optimal stage did not succeed.</p>
+nlp_cache: off (the compiled whole-NLP cache is retired; the column stays for the table's readers). Red rows: the optimal stage did not succeed.</p>
 </body></html>
 """
     with atomic_output(path) as tmp:
