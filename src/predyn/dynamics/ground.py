@@ -133,13 +133,13 @@ def hull_margin(zx, zz, points_xz):
     (a line contact) or one has no inside: minus the distance to that segment or point."""
     p = np.unique(np.asarray(points_xz, float).reshape(-1, 2), axis=0)
     hull = _hull_counter_clockwise(p)
-    q = np.array([zx, zz], float)
+    edges = list(zip(hull, hull[1:] + hull[:1]))  # one point: the edge (p, p)
     if len(hull) >= 3:
-        m = min(edge_margin(zx, zz, hull[i], hull[(i + 1) % len(hull)]) for i in range(len(hull)))
+        m = min(edge_margin(zx, zz, a, b) for a, b in edges)
         if m >= 0.0:
             return float(m)
     # outside (or no area): the distance to the nearest point of the hull's boundary
-    edges = [(hull[i], hull[(i + 1) % len(hull)]) for i in range(len(hull))] if len(hull) > 1 else [(hull[0], hull[0])]
+    q = np.array([zx, zz], float)
     return -min(_segment_distance(q, a, b) for a, b in edges)
 
 

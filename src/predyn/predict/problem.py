@@ -13,7 +13,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
-
 @dataclass
 class Solution:
     """One solve's outcome. x: dict variable name -> array; values: evaluated quantities."""

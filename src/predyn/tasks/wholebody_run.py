@@ -136,7 +136,7 @@ def _output_function(setup, phase):
             rows += [f, ca.vertcat(cop[0], cop[1])]
         else:
             rows += [ca.SX.zeros(3), ca.SX.zeros(2) * np.nan]
-    order = next((t.order for t in setup.terms if t.kind == "zmp_support"), None)
+    has_zmp = any(t.kind == "zmp_support" for t in setup.terms)
     cop = next((t for t in setup.terms if t.kind == "foot_cop"), None)
     hull = ca.SX(0, 1)  # the contact points' (x, z), where the margin is the ZMP's in their hull
     if cop is not None and phase.free_reaction:
@@ -144,7 +144,7 @@ def _output_function(setup, phase):
         # (the union polygon's vertex order, fixed at the nominal stance, need not be its
         # hull when the feet turn)
         margin = cop.margin_m(d)
-    elif order and phase.supports:
+    elif has_zmp and phase.supports:
         # the check is against the support polygon by its definition, the convex hull of
         # the phase's contact points (evaluate_grid): the NLP's edges, in an order fixed at
         # the nominal stance, bound a region inside it (and at a heel strike the ZMP is
