@@ -29,6 +29,9 @@ identify:
       - {type: dof_value, name: pelvis_list, dof: pelvis_list, value: 0.0, unit: deg, weight: 0.0}
     default: {joint_torques: 1.0, pelvis_rotation: 0.0, pelvis_list: 0.0}
     start: {joint_torques: 0.8, pelvis_rotation: 0.1, pelvis_list: 0.1}
+    # the loss's determinants as this fit was made (the training walk's cycles carried no
+    # frontal-plane determinants then)
+    determinants: [hip_flexion_l, knee_flexion_l, ankle_dorsiflexion_l, pelvic_tilt, pelvic_rotation]
     train:
       - {trial: subject01_walk1}
     test:

@@ -22,6 +22,9 @@ identify:
     terms: [joint_torques, effort_hip, effort_knee, effort_trunk]
     default: {joint_torques: 1.0, effort_hip: 0.0, effort_knee: 0.0, effort_trunk: 0.0}
     start: {joint_torques: 0.4, effort_hip: 0.2, effort_knee: 0.2, effort_trunk: 0.2}
+    # the loss's determinants as this fit was made (the training walk's cycles carried no
+    # frontal-plane determinants then)
+    determinants: [hip_flexion_l, knee_flexion_l, ankle_dorsiflexion_l, pelvic_tilt, pelvic_rotation]
     train:
       - {trial: subject01_walk1}
     test:
@@ -44,8 +47,32 @@ identify:
     # was run with the term added here (add_terms, weight 0) before the task had it
     default: {joint_torques: 0.171542, effort_hip: 0.380855, effort_knee: 0.425613, effort_trunk: 0.021990, pelvis_rotation: 0.0}
     start: {joint_torques: 0.16, effort_hip: 0.36, effort_knee: 0.40, effort_trunk: 0.02, pelvis_rotation: 0.06}
+    # the loss's determinants as this fit was made (the training walk's cycles carried no
+    # frontal-plane determinants then)
+    determinants: [hip_flexion_l, knee_flexion_l, ankle_dorsiflexion_l, pelvic_tilt, pelvic_rotation]
     train:
       - {trial: subject01_walk1}
     test:
       - {schwartz2008: Free}
     optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 40}
+  # The task's cost (the weights above and the pelvis's rotation) and a pelvis held level (a
+  # dof_value cost on pelvis_list, the integral of the obliquity squared): with the task's
+  # cost the step lists its pelvis +-16 deg (Schwartz: +-4.1) and adducts the hip -24..11
+  # deg (Schwartz -7.1..5.2). The training walk's cycles now carry the frontal-plane
+  # determinants (hip adduction, pelvic obliquity), so the loss reads all seven; "default"
+  # in its fit table is the task's cost as it is (no obliquity term).
+  #   tools/run.sh results/identify/walking/walking_groups_frontal_subject01/weights.parquet --configfile config/identify_walking_groups.yaml
+  - name: walking_groups_frontal_subject01
+    description: "walking step: the task's cost + pelvic obliquity, fitted to subject01_walk1 (sagittal and frontal determinants), tested on Schwartz 2008 Free"
+    task: config/tasks/walking.yaml
+    case: step
+    terms: [joint_torques, effort_hip, effort_knee, effort_trunk, pelvis_rotation, pelvis_obliquity]
+    add_terms:
+      - {type: dof_value, name: pelvis_obliquity, dof: pelvis_list, value: 0.0, unit: deg, weight: 0.0}
+    default: {joint_torques: 0.192027, effort_hip: 0.416450, effort_knee: 0.269124, effort_trunk: 0.075521, pelvis_rotation: 0.046877, pelvis_obliquity: 0.0}
+    start: {joint_torques: 0.18, effort_hip: 0.40, effort_knee: 0.26, effort_trunk: 0.07, pelvis_rotation: 0.045, pelvis_obliquity: 0.045}
+    train:
+      - {trial: subject01_walk1}
+    test:
+      - {schwartz2008: Free}
+    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 50}

@@ -18,6 +18,9 @@ identify:
       - {type: point_acceleration, name: head_stability, points: [head_front_r, head_front_l, head_back_r, head_back_l], weight: 0.0}
     default: {joint_torques: 1.0, mechanical_energy: 0.0, head_stability: 0.0}
     start: {joint_torques: 0.6, mechanical_energy: 0.2, head_stability: 0.2}
+    # the loss's determinants as this fit was made (the training walk's cycles carried no
+    # frontal-plane determinants then)
+    determinants: [hip_flexion_l, knee_flexion_l, ankle_dorsiflexion_l, pelvic_tilt, pelvic_rotation]
     train:
       - {trial: subject01_walk1}
     test:

@@ -875,7 +875,7 @@ dof_groups:
     wrist_deviation_l]
   neck: [neck_lower_flexion, neck_lower_bending, neck_lower_rotation, neck_upper_flexion, neck_upper_bending]
   determinants: [hip_flexion_r, hip_flexion_l, knee_flexion_r, knee_flexion_l, ankle_dorsiflexion_r, ankle_dorsiflexion_l,
-    pelvis_tilt, pelvis_list, pelvis_rotation]
+    pelvis_tilt, pelvis_list, pelvis_rotation, hip_adduction_r, hip_adduction_l]
   determinants_lifting: [hip_flexion_r, hip_flexion_l, knee_flexion_r, knee_flexion_l, ankle_dorsiflexion_r, ankle_dorsiflexion_l,
     pelvis_tilt, pelvis_list, pelvis_rotation, spine1_flexion, spine2_flexion, spine3_flexion, spine4_flexion, shoulder_flexion_r,
     shoulder_flexion_l, elbow_flexion_r, elbow_flexion_l]

@@ -456,9 +456,9 @@ def cycles_long(trial_name, t, dets, cycles, task):
     """Long cycles table (trial, cycle, foot, pct, determinant, value, t_start, t_end).
 
     Walking: sided determinants on the cycles of their own foot; pelvic ones on every
-    cycle, for a left cycle with pelvic_rotation and pelvic_lateral_displacement sign-flipped
-    (ipsilateral side forward / to the right positive, as normative tables present each
-    side). Lifting: every determinant on the lift window."""
+    cycle, for a left cycle with pelvic_rotation, pelvic_obliquity and
+    pelvic_lateral_displacement sign-flipped (ipsilateral side forward / up / to the right
+    positive, as normative tables present each side). Lifting: every determinant on the lift window."""
     import pandas as pd
 
     from predyn.mocap.events import normalize
@@ -472,7 +472,7 @@ def cycles_long(trial_name, t, dets, cycles, task):
                 side = name[-2:] if name[-2:] in ("_r", "_l") else None
                 if side is not None and side[1] != foot:
                     continue
-                if side is None and foot == "l" and name in ("pelvic_rotation", "pelvic_lateral_displacement"):
+                if side is None and foot == "l" and name in ("pelvic_rotation", "pelvic_obliquity", "pelvic_lateral_displacement"):
                     y = -y
             pct, val = normalize(t, y, t0, t1)
             rows.append(

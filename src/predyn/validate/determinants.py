@@ -34,7 +34,7 @@ __all__ = [
 ]
 
 
-DETERMINANTS_WALKING = [
+_SAGITTAL = [
     "hip_flexion_r",
     "hip_flexion_l",
     "knee_flexion_r",
@@ -46,8 +46,12 @@ DETERMINANTS_WALKING = [
     "pelvic_lateral_displacement",
 ]
 
+# the frontal-plane determinants of walking (Schwartz 2008 tabulates both): the hips'
+# adduction and the pelvis's obliquity
+DETERMINANTS_WALKING = _SAGITTAL + ["hip_adduction_r", "hip_adduction_l", "pelvic_obliquity"]
 
-DETERMINANTS_LIFTING = DETERMINANTS_WALKING + [
+
+DETERMINANTS_LIFTING = _SAGITTAL + [
     "trunk_flexion",
     "shoulder_flexion_r",
     "shoulder_flexion_l",
@@ -74,8 +78,8 @@ def determinants(model, q, task="walking", pelvis_reference="asis_psis"):
     """{name: (N,) values} from joint coordinates q (N, n) rad/m of the 55-DOF model.
 
     Angles in degrees with the model's anatomical signs (positive = hip/knee/shoulder/elbow
-    flexion, ankle dorsiflexion); pelvic_rotation = pelvis_rotation (right side forward
-    positive); pelvic_lateral_displacement (m) = the pelvis origin's distance to the right of
+    flexion, ankle dorsiflexion, hip adduction); pelvic_rotation = pelvis_rotation (right side
+    forward positive); pelvic_obliquity = -pelvis_list (right side up positive); pelvic_lateral_displacement (m) = the pelvis origin's distance to the right of
     the trial's line of progression (lateral_displacement);
     trunk_flexion = the sum of the four spine flexions (thorax relative to the pelvis).
 
@@ -105,6 +109,10 @@ def determinants(model, q, task="walking", pelvis_reference="asis_psis"):
     out["pelvic_tilt"] = anat("pelvis_tilt") + t0  # anatomical name pelvic_tilt_anterior, sign -1
     out["pelvic_rotation"] = anat("pelvis_rotation")
     out["pelvic_lateral_displacement"] = lateral_displacement(q[:, idx["pelvis_tx"]], q[:, idx["pelvis_tz"]])
+    if task == "walking":
+        for side in ("r", "l"):
+            out[f"hip_adduction_{side}"] = anat(f"hip_adduction_{side}")
+        out["pelvic_obliquity"] = anat("pelvis_list")  # anatomical name pelvic_obliquity_right_up, sign -1
     if task == "lifting":
         out["trunk_flexion"] = sum(anat(f"spine{k}_flexion") for k in (1, 2, 3, 4))
         for side in ("r", "l"):

@@ -118,8 +118,8 @@ dofs:
 
 # DOF groups: the model's own names for sets of DOFs that tasks, the mocap stage and the
 # tests refer to (declared once here; copied into the model file, read as Skeleton.dof_groups).
-#   determinants: the DOFs the walking determinants read (sagittal hip/knee/ankle, pelvis
-#   orientation); determinants_lifting adds the trunk, shoulder and elbow flexions.
+#   determinants: the DOFs the walking determinants read (hip/knee/ankle flexion, hip
+#   adduction, pelvis orientation); determinants_lifting (no hip adduction) adds the trunk, shoulder and elbow flexions.
 dof_groups:
   virtual: [pelvis_tx, pelvis_ty, pelvis_tz, pelvis_tilt, pelvis_list, pelvis_rotation]
   leg_r: [hip_flexion_r, hip_adduction_r, hip_rotation_r, knee_flexion_r, ankle_dorsiflexion_r, ankle_inversion_r, toe_flexion_r]
@@ -138,7 +138,7 @@ dof_groups:
          elbow_flexion_l, forearm_pronation_l, wrist_flexion_l, wrist_deviation_l]
   neck: [neck_lower_flexion, neck_lower_bending, neck_lower_rotation, neck_upper_flexion, neck_upper_bending]
   determinants: [hip_flexion_r, hip_flexion_l, knee_flexion_r, knee_flexion_l, ankle_dorsiflexion_r, ankle_dorsiflexion_l,
-                 pelvis_tilt, pelvis_list, pelvis_rotation]
+                 pelvis_tilt, pelvis_list, pelvis_rotation, hip_adduction_r, hip_adduction_l]
   determinants_lifting: [hip_flexion_r, hip_flexion_l, knee_flexion_r, knee_flexion_l, ankle_dorsiflexion_r,
                          ankle_dorsiflexion_l, pelvis_tilt, pelvis_list, pelvis_rotation, spine1_flexion, spine2_flexion,
                          spine3_flexion, spine4_flexion, shoulder_flexion_r, shoulder_flexion_l, elbow_flexion_r,
