@@ -100,9 +100,9 @@ _LIMITS = lambda t: t["type"] == "joint_torques" and t.get("mode") == "path"  # 
 # a measurement, not a model: without the torque-limit rows, what an iteration costs (and
 # which optimum the step finds then)
 VARIANTS["no_torque_limit_rows"] = {"terms": [t for t in _TERMS if not _LIMITS(t)]}
-# the torque limits at every quadrature point as well as the knots (the task's default
-# before: 1888 rows instead of 908)
-VARIANTS["torque_limits_everywhere"] = {"terms": [dict(t, grid="all") if _LIMITS(t) else t for t in _TERMS]}
+# the torque limits at the knots and phase ends only (the task's setting until
+# 2026-12-21: 908 rows instead of 1888)
+VARIANTS["knots_only_torque_limits"] = {"terms": [dict(t, grid="knots") if _LIMITS(t) else t for t in _TERMS]}
 
 
 STAGE_KEYS = ("solve_cpu_s", "t_f_s", "t_g_s", "t_grad_f_s", "t_jac_g_s", "t_hess_l_s", "t_functions_s", "n_f", "n_g", "n_grad_f",

@@ -55,24 +55,33 @@ identify:
     test:
       - {schwartz2008: Free}
     optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 40}
-  # The task's cost (the weights above and the pelvis's rotation) and a pelvis held level (a
-  # dof_value cost on pelvis_list, the integral of the obliquity squared): with the task's
-  # cost the step lists its pelvis +-16 deg (Schwartz: +-4.1) and adducts the hip -24..11
-  # deg (Schwartz -7.1..5.2). The training walk's cycles now carry the frontal-plane
-  # determinants (hip adduction, pelvic obliquity), so the loss reads all seven; "default"
-  # in its fit table is the task's cost as it is (no obliquity term).
-  #   tools/run.sh results/identify/walking/walking_groups_frontal_subject01/weights.parquet --configfile config/identify_walking_groups.yaml
-  - name: walking_groups_frontal_subject01
-    description: "walking step: the task's cost + pelvic obliquity, fitted to subject01_walk1 (sagittal and frontal determinants), tested on Schwartz 2008 Free"
+  # The task's cost and a pelvis held level and at its home tilt as well as facing forward
+  # (dof_value costs on pelvis_list and pelvis_tilt beside pelvis_rotation: a carrier of
+  # the head, arms and trunk kept steady, as Kim et al. 2005's trunk-upright criterion;
+  # book ch. 7 sec. 7.1), all seven weights fitted again once the torque limits were held
+  # at every quadrature point (docs/realism.md, "Torque limits between the knots": the
+  # task's weights had been fitted to an optimum that exceeded them between the knots).
+  # With the task's cost the step lists its pelvis +-15 deg (Schwartz: +-4.1) and adducts
+  # the hip -22..10 deg (Schwartz -7.1..5.2); a probe with the obliquity alone (weight 0.05)
+  # held it at +-5.6 deg and tipped the pelvis forward to 23 deg (Schwartz 10.5-12.5): the
+  # pelvis's tilt is nearly free too (docs/realism.md, "tilt held"). The training walk's
+  # cycles now carry the frontal-plane determinants (hip adduction, pelvic obliquity), so
+  # the loss reads all seven; "default" in its fit table is the task's cost before this fit.
+  #   tools/run.sh results/identify/walking/walking_pelvis_orientation_subject01/weights.parquet --configfile config/identify_walking_groups.yaml
+  - name: walking_pelvis_orientation_subject01
+    description: "walking step: effort, hip, knee and trunk efforts, pelvis rotation, obliquity and tilt, fitted to subject01_walk1 (sagittal and frontal determinants), tested on Schwartz 2008 Free"
     task: config/tasks/walking.yaml
     case: step
-    terms: [joint_torques, effort_hip, effort_knee, effort_trunk, pelvis_rotation, pelvis_obliquity]
+    terms: [joint_torques, effort_hip, effort_knee, effort_trunk, pelvis_rotation, pelvis_obliquity, pelvis_tilt]
     add_terms:
       - {type: dof_value, name: pelvis_obliquity, dof: pelvis_list, value: 0.0, unit: deg, weight: 0.0}
-    default: {joint_torques: 0.192027, effort_hip: 0.416450, effort_knee: 0.269124, effort_trunk: 0.075521, pelvis_rotation: 0.046877, pelvis_obliquity: 0.0}
-    start: {joint_torques: 0.18, effort_hip: 0.40, effort_knee: 0.26, effort_trunk: 0.07, pelvis_rotation: 0.045, pelvis_obliquity: 0.045}
+      - {type: dof_value, name: pelvis_tilt, dof: pelvis_tilt, value: 0.0, unit: deg, weight: 0.0}
+    default: {joint_torques: 0.192027, effort_hip: 0.416450, effort_knee: 0.269124, effort_trunk: 0.075521, pelvis_rotation: 0.046877, pelvis_obliquity: 0.0, pelvis_tilt: 0.0}
+    # the obliquity and tilt terms small at the start: divided by their values at the
+    # feasible solution (a nearly level pelvis there), a weight of 0.05 is already strong
+    start: {joint_torques: 0.19, effort_hip: 0.41, effort_knee: 0.27, effort_trunk: 0.075, pelvis_rotation: 0.045, pelvis_obliquity: 0.01, pelvis_tilt: 0.01}
     train:
       - {trial: subject01_walk1}
     test:
       - {schwartz2008: Free}
-    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 50}
+    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 36}

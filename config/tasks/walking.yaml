@@ -102,12 +102,14 @@ terms:
   - {type: joint_torques, mode: cost, normalise: true, name: effort_knee, dofs: ["knee_*"], weight: 0.269124}
   - {type: joint_torques, mode: cost, normalise: true, name: effort_trunk, dofs: ["spine*", "neck*"], weight: 0.075521}
   - {type: dof_value, mode: cost, name: pelvis_rotation, dof: pelvis_rotation, value: 0.0, unit: deg, weight: 0.046877}
-  # torque limits at the spline's knots and the phase ends (`grid: knots`), not at the 4
-  # Gauss points per interval: 1225 of the step's 1888 rows were these, and none binds
-  # between knots (bench_walking.py, variant torque_limits_everywhere: 0.29 -> 0.21 s per
-  # optimal iteration, J 0.4278 -> 0.4229, |tau| / limit <= 0.93 on the 101-point grid,
-  # which the summary's max_torque_limit_ratio reports)
-  - {type: joint_torques, mode: path, grid: knots}
+  # torque limits at every quadrature point as well as the knots and phase ends. Held at
+  # the knots only (`grid: knots`, 908 instead of 1888 rows, 0.21 instead of 0.29 s per
+  # optimal iteration) they bound nothing between them once the cost changed: with the
+  # identified cost the ankle's active torque reached 1.11 (speed_1.4) and 1.14 (stride)
+  # of its limit on the 101-point output grid, and holding them everywhere raised J by
+  # 40-50 % (bench_walking.py, variant knots_only_torque_limits; docs/realism.md, "Torque
+  # limits between the knots")
+  - {type: joint_torques, mode: path}
   - {type: contact, mode: path, hold_tolerance_m: 0.002}  # a stance foot point may move 2 mm from touch-down
   # the sole's corner points and the toes (the model's centre points heel_*, ball_* lie
   # off the med-lat lines and would block rolling over them)
