@@ -100,9 +100,19 @@ _LIMITS = lambda t: t["type"] == "joint_torques" and t.get("mode") == "path"  # 
 # a measurement, not a model: without the torque-limit rows, what an iteration costs (and
 # which optimum the step finds then)
 VARIANTS["no_torque_limit_rows"] = {"terms": [t for t in _TERMS if not _LIMITS(t)]}
-# the torque limits at the knots and phase ends only (the task's setting until
-# 2026-12-21: 908 rows instead of 1888)
-VARIANTS["knots_only_torque_limits"] = {"terms": [dict(t, grid="knots") if _LIMITS(t) else t for t in _TERMS]}
+
+
+def _limits_as(term):
+    """The task's terms with its torque-limit terms (the legs' held everywhere, the
+    others' at the knots) replaced by one `term` for every DOF, in the first one's place."""
+    first = next(k for k, t in enumerate(_TERMS) if _LIMITS(t))
+    return [term if k == first else t for k, t in enumerate(_TERMS) if k == first or not _LIMITS(t)]
+
+
+# every DOF's limits at the knots and phase ends only (the task's setting until 2026-12-21:
+# 908 rows), or at every quadrature point (1888 rows)
+VARIANTS["knots_only_torque_limits"] = {"terms": _limits_as({"type": "joint_torques", "mode": "path", "grid": "knots"})}
+VARIANTS["torque_limits_everywhere"] = {"terms": _limits_as({"type": "joint_torques", "mode": "path"})}
 
 
 STAGE_KEYS = ("solve_cpu_s", "t_f_s", "t_g_s", "t_grad_f_s", "t_jac_g_s", "t_hess_l_s", "t_functions_s", "n_f", "n_g", "n_grad_f",

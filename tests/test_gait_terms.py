@@ -183,6 +183,39 @@ def test_effort_of_a_joint_group():
         JointTorques.from_spec({"type": "joint_torques", "mode": "cost", "normalise": True, "dofs": ["hip_abduction_*"]}, ctx)
 
 
+def test_torque_limits_of_a_joint_group_and_of_the_rest():
+    """joint_torques path rows with `dofs` / `exclude_dofs`: the two terms' rows are the
+    full term's rows of their DOFs (tau / limit with bounds +-1, scaled by the limits),
+    together each DOF once; a pattern matching nothing, or nothing left, is an error."""
+    from predyn.predict.terms import JointTorques
+
+    model = load_model(REPO / "config" / "models" / "wholebody.yaml")
+    names = model.dof_names[6:]
+    lim = np.linspace(20.0, 200.0, len(names))
+    ctx = TermContext(model=model, body=None, params=SimpleNamespace(add=lambda *a, **k: None), task={}, path="w.yaml",
+                      actuated_names=names, torque_limits=lim)
+    legs = ["hip_*", "knee_*", "ankle_*"]
+    spec = {"type": "joint_torques", "mode": "path"}
+    full, part, rest = (JointTorques.from_spec(dict(spec, **extra), ctx)
+                        for extra in ({}, {"dofs": legs}, {"grid": "knots", "exclude_dofs": legs}))
+    tau = np.sin(np.arange(len(names))) * 150.0
+    node = SimpleNamespace(tau_active=ca.DM(tau), body=SimpleNamespace(actuated=list(range(len(names)))), param=lambda n: ca.DM(lim))
+    g_full, lb, ub, sc = full.rows([node])
+    np.testing.assert_allclose(np.asarray(ca.DM(g_full)).ravel(), tau / lim, rtol=1e-12)
+    assert rest.grid == "knots" and sorted(part.select + rest.select) == list(range(len(names)))
+    assert [names[k] for k in part.select] == [n for n in names if n.split("_")[0] in ("hip", "knee", "ankle")]
+    for term in (part, rest):
+        g, lb, ub, sc = term.rows([node])
+        k = list(term.select)
+        np.testing.assert_allclose(np.asarray(ca.DM(g)).ravel(), tau[k] / lim[k], rtol=1e-12)
+        np.testing.assert_allclose(sc, lim[k])
+        assert (lb == -1).all() and (ub == 1).all() and len(lb) == len(k)
+    with pytest.raises(ValueError, match="exclude_dofs pattern 'hips_\\*'"):
+        JointTorques.from_spec(dict(spec, exclude_dofs=["hips_*"]), ctx)
+    with pytest.raises(ValueError, match="leave no actuated DOF"):
+        JointTorques.from_spec(dict(spec, dofs=["knee_*"], exclude_dofs=["knee_flexion_*"]), ctx)
+
+
 def test_task_data_is_typed_and_names_what_a_term_lacks():
     """Terms read the task's data as TaskData fields: a dict of them is converted, an
     unknown field is an error, and a term that needs data its task kind does not give

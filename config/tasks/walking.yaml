@@ -102,14 +102,18 @@ terms:
   - {type: joint_torques, mode: cost, normalise: true, name: effort_knee, dofs: ["knee_*"], weight: 0.269124}
   - {type: joint_torques, mode: cost, normalise: true, name: effort_trunk, dofs: ["spine*", "neck*"], weight: 0.075521}
   - {type: dof_value, mode: cost, name: pelvis_rotation, dof: pelvis_rotation, value: 0.0, unit: deg, weight: 0.046877}
-  # torque limits at every quadrature point as well as the knots and phase ends. Held at
-  # the knots only (`grid: knots`, 908 instead of 1888 rows, 0.21 instead of 0.29 s per
-  # optimal iteration) they bound nothing between them once the cost changed: with the
-  # identified cost the ankle's active torque reached 1.11 (speed_1.4) and 1.14 (stride)
-  # of its limit on the 101-point output grid, and holding them everywhere raised J by
-  # 40-50 % (bench_walking.py, variant knots_only_torque_limits; docs/realism.md, "Torque
-  # limits between the knots")
-  - {type: joint_torques, mode: path}
+  # torque limits: the legs' (hips, knees, ankles, which gait brings to them) at every
+  # quadrature point as well as the knots and phase ends, the other DOFs' at the knots and
+  # phase ends only (908 rows for all of them there; 1888 held everywhere). All held at the
+  # knots only, the identified cost's optimum exceeded the ankle's limit between knots (1.11
+  # and 1.14 of it on the 101-point grid in speed_1.4 and stride); all held everywhere, the
+  # step's iterations end at another optimum (J 0.297 against 0.203, though the knots-only
+  # optimum meets those rows too) at twice the solve time. docs/realism.md, "Torque limits
+  # between the knots"; bench_walking.py variants knots_only_torque_limits,
+  # torque_limits_everywhere. The summary's max_torque_limit_ratio checks all of them on
+  # the output grid.
+  - {type: joint_torques, mode: path, dofs: ["hip_*", "knee_*", "ankle_*"]}
+  - {type: joint_torques, mode: path, grid: knots, exclude_dofs: ["hip_*", "knee_*", "ankle_*"]}
   - {type: contact, mode: path, hold_tolerance_m: 0.002}  # a stance foot point may move 2 mm from touch-down
   # the sole's corner points and the toes (the model's centre points heel_*, ball_* lie
   # off the med-lat lines and would block rolling over them)

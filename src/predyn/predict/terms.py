@@ -32,7 +32,9 @@ class JointTorques(Term):
                     "exponent": {"type": "number", "minimum": 2, "maximum": 4,
                                  "description": "cost: integral of sum |tau / limit|^exponent (2: book eq. 7.26; 3: Ackermann & van den Bogert 2010's cubic)"},
                     "dofs": {"type": "array", "items": {"type": "string"}, "minItems": 1,
-                             "description": "cost: only these actuated DOFs (name patterns; each must match one): an effort per joint group"}}
+                             "description": "only these actuated DOFs (name patterns; each must match one): an effort per joint group, or the limits of a group held on its own grid"},
+                    "exclude_dofs": {"type": "array", "items": {"type": "string"}, "minItems": 1,
+                                     "description": "all actuated DOFs (or those of `dofs`) but these (name patterns; each must match one)"}}
     normalise: bool = False
     limits: np.ndarray | None = None
     dof_names: tuple = ()
@@ -49,16 +51,15 @@ class JointTorques(Term):
         if exponent != 2.0 and not (spec.get("mode") == "cost" and spec.get("normalise")):
             raise ValueError("exponent other than 2 is for a normalised cost")
         select = None
-        if "dofs" in spec:
-            if spec.get("mode") != "cost":
-                raise ValueError("dofs (a subset of the actuated DOFs) is for a cost")
-            select = []
-            for pat in spec["dofs"]:
-                hits = [k for k, n in enumerate(ctx.actuated_names) if fnmatch.fnmatch(n, pat)]
-                if not hits:
-                    raise ValueError(f"dofs pattern {pat!r} matches no actuated DOF")
-                select += [k for k in hits if k not in select]
-            select = tuple(sorted(select))
+        if "dofs" in spec or "exclude_dofs" in spec:
+            if spec.get("mode") not in ("cost", "path"):
+                raise ValueError("dofs / exclude_dofs (a subset of the actuated DOFs) are for a cost or path term")
+            names = list(ctx.actuated_names)
+            keep = _matching(names, spec["dofs"], "dofs") if "dofs" in spec else list(range(len(names)))
+            drop = set(_matching(names, spec["exclude_dofs"], "exclude_dofs")) if "exclude_dofs" in spec else set()
+            select = tuple(sorted(k for k in keep if k not in drop))
+            if not select:
+                raise ValueError("dofs / exclude_dofs leave no actuated DOF")
         return cls(**_common(spec), normalise=bool(spec.get("normalise", False)), limits=ctx.torque_limits,
                    dof_names=tuple(ctx.actuated_names), exponent=exponent, select=select)
 
@@ -91,8 +92,23 @@ class JointTorques(Term):
     def rows(self, nodes):
         # tau / limit in [-1, 1]: the limits are NLP parameters, so the bounds are fixed
         v = self.value(nodes)
+        lim, scale = nodes[0].param("torque_limit"), np.asarray(self.limits, float)
+        if self.select is not None:
+            lim, scale = ca.vertcat(*[lim[k] for k in self.select]), scale[list(self.select)]
         n = v.numel()
-        return v / nodes[0].param("torque_limit"), -np.ones(n), np.ones(n), np.asarray(self.limits, float)
+        return v / lim, -np.ones(n), np.ones(n), scale
+
+
+def _matching(names, patterns, field):
+    """Indices of `names` matching any of `patterns` (fnmatch), in the patterns' order;
+    a pattern that matches nothing is a ValueError naming `field`."""
+    out = []
+    for pat in patterns:
+        hits = [k for k, n in enumerate(names) if fnmatch.fnmatch(n, pat)]
+        if not hits:
+            raise ValueError(f"{field} pattern {pat!r} matches no actuated DOF")
+        out += [k for k in hits if k not in out]
+    return out
 
 
 @register
