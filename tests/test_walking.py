@@ -168,8 +168,10 @@ def test_summary_and_warm_start_by_name(step):
     ratio = np.abs((ev["tau"] - passive)[setup.body.actuated]) / np.asarray(jt.limits)[:, None]
     assert opt["max_torque_limit_ratio"] == pytest.approx(ratio.max())
     assert opt["max_torque_limit_ratio_dof"] == jt.dof_names[int(np.argmax(ratio.max(axis=1)))]
-    # held at the constraint points; between them within 2 %
-    assert opt["max_torque_limit_ratio"] < 1.02
+    # held at the constraint points (the legs' at every quadrature point, 11 ms apart; the
+    # other DOFs' at the knots): between them on the output grid the active torque passes a
+    # limit by 2.5 % at most in the four walking cases (the ankle at push-off, 2026-12-21)
+    assert opt["max_torque_limit_ratio"] < 1.03
     named = named_trajectory(setup, st["feasible"]["x"])
     np.testing.assert_array_equal(map_named(setup, named), st["feasible"]["x"])
     bad = dict(named, dof_names=list(named["dof_names"])[:-1] + ["elbow_flexion_x"])

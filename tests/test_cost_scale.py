@@ -1,0 +1,51 @@
+"""A cost term's fixed normaliser (`scale` in the task file): the optimal stage divides the
+term by it instead of by its value at the case's feasible solution, so the weighted sum is
+one function whichever feasible point the first stage finds."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from predyn.tasks.wholebody import build_wholebody_case, load_wholebody_task
+from predyn.tasks.wholebody_run import cost_scales, term_costs
+
+from conftest import REPO
+
+
+@pytest.fixture(scope="module")
+def step():
+    task = load_wholebody_task(REPO / "config" / "tasks" / "walking.yaml")
+    # one term without a fixed scale beside the task's, which have one; the virtual
+    # machine (no compile): only the objective's value is read
+    terms = [dict(t) for t in task.case("step")["terms"]] + [
+        {"type": "dof_value", "mode": "cost", "name": "pelvis_obliquity", "dof": "pelvis_list", "value": 0.0, "unit": "deg", "weight": 0.02}]
+    return build_wholebody_case(task, "step", root=REPO, overrides={"terms": terms, "transcription": {"compile": "none"}})
+
+
+def test_fixed_scales_are_kept_and_the_objective_is_the_weighted_sum_of_scaled_terms(step):
+    s = step
+    cost = {t.name: t for t in s.terms if t.mode == "cost"}
+    fixed = {n: t.scale for n, t in cost.items() if t.scale is not None}
+    assert set(fixed) == {"joint_torques", "effort_hip", "effort_knee", "effort_trunk", "pelvis_rotation"}
+    assert cost["pelvis_obliquity"].scale is None
+    x = s.layout.pack(s.initial_guess())
+    f = term_costs(s, x)
+    # only the term without a fixed scale is normalised at the point given
+    sc = cost_scales(s, x)
+    assert set(sc) == {"cost_scale:pelvis_obliquity"} and sc["cost_scale:pelvis_obliquity"] == pytest.approx(f["pelvis_obliquity"])
+    # the objective with the parameters' defaults: sum w f / scale, the fixed scales as defaults
+    p = s.params.pack({**sc, "objective_weight": 1.0})
+    want = sum(t.weight * f[n] / (t.scale if t.scale is not None else sc[f"cost_scale:{n}"]) for n, t in cost.items())
+    assert float(s.nlp.fg(x, p)[0]) == pytest.approx(want, rel=1e-9)
+    # another point: the fixed terms' normalisers do not move with it
+    x2 = x + 0.01 * np.cos(np.arange(x.size))
+    assert set(cost_scales(s, x2)) == {"cost_scale:pelvis_obliquity"}
+
+
+def test_a_scale_on_a_path_term_is_an_error():
+    from predyn.predict.term_base import _common
+
+    with pytest.raises(ValueError, match="scale .* on a path term"):
+        _common({"type": "joint_torques", "mode": "path", "scale": 2.0})
+    assert _common({"type": "joint_torques", "mode": "cost", "scale": 2.0})["scale"] == 2.0
