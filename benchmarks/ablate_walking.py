@@ -42,14 +42,14 @@ def _terms(d, add=(), drop=()):
 
 
 GROUP_EFFORTS = ("effort_hip", "effort_knee", "effort_trunk")  # the task's joint-group efforts
-PELVIS_TERM = "pelvis_rotation"  # the task's pelvis term (identified after the groups)
+PELVIS_TERMS = ("pelvis_rotation", "pelvis_obliquity", "pelvis_tilt")  # the task's pelvis terms (identified after the groups)
 
 
 def _book_effort(d):
-    """The effort alone (the task's joint-group efforts and pelvis term dropped, no
+    """The effort alone (the task's joint-group efforts and pelvis terms dropped, no
     normalisation by the feasible solution: one term), as the step was before the groups
     were identified."""
-    d["terms"] = [t for t in d["terms"] if t.get("name") not in (*GROUP_EFFORTS, PELVIS_TERM)]
+    d["terms"] = [t for t in d["terms"] if t.get("name") not in (*GROUP_EFFORTS, *PELVIS_TERMS)]
     d["normalise_objectives"] = False
     return d
 
@@ -179,8 +179,8 @@ VARIANTS = {
                   for c in d["cases"]]},
     # the weights of an identification over the effort and the hip, knee and trunk efforts
     # (config/identify_walking_groups.yaml; needs its weights.parquet) in place of the task's,
-    # without its pelvis term (the step of the last session)
-    "identified_groups": lambda d: {**d, "terms": [t for t in d["terms"] if t.get("name") != PELVIS_TERM], "cases": [
+    # without its pelvis terms (the step of an earlier session)
+    "identified_groups": lambda d: {**d, "terms": [t for t in d["terms"] if t.get("name") not in PELVIS_TERMS], "cases": [
         dict(c, weights_from="results/identify/walking/walking_groups_subject01/weights.parquet") if c["name"] == "step" else c
         for c in d["cases"]]},
     # the step as it was before the joint-group efforts and 12 control points (main at

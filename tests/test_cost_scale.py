@@ -1,4 +1,4 @@
-"""A cost term's fixed normaliser (`scale` in the task file): the optimal stage divides the
+"""A cost term's fixed normaliser (`cost_scale` in the task file): the optimal stage divides the
 term by it instead of by its value at the case's feasible solution, so the weighted sum is
 one function whichever feasible point the first stage finds."""
 
@@ -26,9 +26,9 @@ def step():
 def test_fixed_scales_are_kept_and_the_objective_is_the_weighted_sum_of_scaled_terms(step):
     s = step
     cost = {t.name: t for t in s.terms if t.mode == "cost"}
-    fixed = {n: t.scale for n, t in cost.items() if t.scale is not None}
+    fixed = {n: t.cost_scale for n, t in cost.items() if t.cost_scale is not None}
     assert set(fixed) == {"joint_torques", "effort_hip", "effort_knee", "effort_trunk", "pelvis_rotation"}
-    assert cost["pelvis_obliquity"].scale is None
+    assert cost["pelvis_obliquity"].cost_scale is None
     x = s.layout.pack(s.initial_guess())
     f = term_costs(s, x)
     # only the term without a fixed scale is normalised at the point given
@@ -36,7 +36,7 @@ def test_fixed_scales_are_kept_and_the_objective_is_the_weighted_sum_of_scaled_t
     assert set(sc) == {"cost_scale:pelvis_obliquity"} and sc["cost_scale:pelvis_obliquity"] == pytest.approx(f["pelvis_obliquity"])
     # the objective with the parameters' defaults: sum w f / scale, the fixed scales as defaults
     p = s.params.pack({**sc, "objective_weight": 1.0})
-    want = sum(t.weight * f[n] / (t.scale if t.scale is not None else sc[f"cost_scale:{n}"]) for n, t in cost.items())
+    want = sum(t.weight * f[n] / (t.cost_scale if t.cost_scale is not None else sc[f"cost_scale:{n}"]) for n, t in cost.items())
     assert float(s.nlp.fg(x, p)[0]) == pytest.approx(want, rel=1e-9)
     # another point: the fixed terms' normalisers do not move with it
     x2 = x + 0.01 * np.cos(np.arange(x.size))
@@ -46,6 +46,6 @@ def test_fixed_scales_are_kept_and_the_objective_is_the_weighted_sum_of_scaled_t
 def test_a_scale_on_a_path_term_is_an_error():
     from predyn.predict.term_base import _common
 
-    with pytest.raises(ValueError, match="scale .* on a path term"):
-        _common({"type": "joint_torques", "mode": "path", "scale": 2.0})
-    assert _common({"type": "joint_torques", "mode": "cost", "scale": 2.0})["scale"] == 2.0
+    with pytest.raises(ValueError, match="cost_scale .* on a path term"):
+        _common({"type": "joint_torques", "mode": "path", "cost_scale": 2.0})
+    assert _common({"type": "joint_torques", "mode": "cost", "cost_scale": 2.0})["cost_scale"] == 2.0

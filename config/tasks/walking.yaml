@@ -89,7 +89,7 @@ transcription: {control_points: 12, between: 0, gauss: 4, phase_points: 3, dynam
 # the cost: the effort over every actuated DOF, the efforts of the hips, knees and trunk
 # (each joint_torques over those DOFs) and the pelvis's rotation (the integral of its angle
 # squared, a pelvis held facing forward), each divided by its value at a reference feasible
-# solution (normalise_objectives, book eq. 8.19): the `scale` of each term, fixed, its value
+# solution (normalise_objectives, book eq. 8.19): the `cost_scale` of each term, fixed, its value
 # at the feasible solution from which its weight was identified (the step's first stage
 # from the Schwartz guess, torque limits at the knots), so that every case, guess and
 # study condition minimises the same function (divided by its own feasible point's values
@@ -102,11 +102,11 @@ transcription: {control_points: 12, between: 0, gauss: 4, phase_points: 3, dynam
 # term stands for what does in people, with the size the training walk asks of it
 normalise_objectives: true
 terms:
-  - {type: joint_torques, mode: cost, normalise: true, weight: 0.192027, scale: 1.00135}
-  - {type: joint_torques, mode: cost, normalise: true, name: effort_hip, dofs: ["hip_*"], weight: 0.416450, scale: 0.325807}
-  - {type: joint_torques, mode: cost, normalise: true, name: effort_knee, dofs: ["knee_*"], weight: 0.269124, scale: 0.0514598}
-  - {type: joint_torques, mode: cost, normalise: true, name: effort_trunk, dofs: ["spine*", "neck*"], weight: 0.075521, scale: 0.190421}
-  - {type: dof_value, mode: cost, name: pelvis_rotation, dof: pelvis_rotation, value: 0.0, unit: deg, weight: 0.046877, scale: 0.0127506}
+  - {type: joint_torques, mode: cost, normalise: true, weight: 0.192027, cost_scale: 1.00135}
+  - {type: joint_torques, mode: cost, normalise: true, name: effort_hip, dofs: ["hip_*"], weight: 0.416450, cost_scale: 0.325807}
+  - {type: joint_torques, mode: cost, normalise: true, name: effort_knee, dofs: ["knee_*"], weight: 0.269124, cost_scale: 0.0514598}
+  - {type: joint_torques, mode: cost, normalise: true, name: effort_trunk, dofs: ["spine*", "neck*"], weight: 0.075521, cost_scale: 0.190421}
+  - {type: dof_value, mode: cost, name: pelvis_rotation, dof: pelvis_rotation, value: 0.0, unit: deg, weight: 0.046877, cost_scale: 0.0127506}
   # torque limits: the legs' (hips, knees, ankles, which gait brings to them) at every
   # quadrature point as well as the knots and phase ends, the other DOFs' at the knots and
   # phase ends only (908 rows for all of them there; 1888 held everywhere). All held at the

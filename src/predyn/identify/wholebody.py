@@ -7,7 +7,7 @@ cost terms named in `drop_terms` left out (a fit over the task's other terms wit
 
 Each term is divided by its value at the feasible solution (`cost_scale:<name>`, book
 eq. 8.19), computed once so that the weights mean the same in every evaluation, or by
-its fixed `scale` where the task file gives one (then the weights mean what the task's
+its fixed `cost_scale` where the task file gives one (then the weights mean what the task's
 do). Each
 solve (predyn.tasks.wholebody_run.solve_stages) is warm started from the previous
 solution; a warm start that meets every constraint skips the feasibility stage.
@@ -106,7 +106,7 @@ class WholeBodyPredictor:
             named = named_trajectory(s, feas["x"])
             self._scales = cost_scales(s, map_named(s, named), params)
             self._last = named
-            fixed = {t.name: t.scale for t in s.terms if t.mode == "cost" and t.scale is not None}
+            fixed = {t.name: t.cost_scale for t in s.terms if t.mode == "cost" and t.cost_scale is not None}
             self.progress("normalisation at the feasible solution: " + ", ".join(f"{k} {v:.10g}" for k, v in self._scales.items())
                           + ("; fixed in the task file: " + ", ".join(f"{k} {v:.10g}" for k, v in fixed.items()) if fixed else ""))
         return self._scales

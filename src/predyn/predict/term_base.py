@@ -48,8 +48,8 @@ COMMON_SCHEMA = {
     "grid": {"enum": ["all", "knots", "interior_knots", "between_knots"],
              "description": "path terms: every constraint point (default), only the spline's knots, only those inside (0, 1), or only the points between them"},
     "name": {"type": "string", "description": "a cost term's name (its NLP parameters cost_weight:<name>, cost_scale:<name>)"},
-    "scale": {"type": "number", "exclusiveMinimum": 0,
-              "description": "a cost term's fixed normaliser (its value at a reference solution, in the term's units): with normalise_objectives the term is divided by it, not by its value at the case's feasible solution"},
+    "cost_scale": {"type": "number", "exclusiveMinimum": 0,
+              "description": "a cost term's fixed normaliser (its value at a reference solution, in the term's units): the term is divided by it (with normalise_objectives: instead of by its value at the case's feasible solution)"},
     "phases": {"type": "array", "items": {"type": "string"}, "minItems": 1},
     "at": {"oneOf": [{"type": ["string", "number"]}, {"type": "array", "items": {"type": ["string", "number"]}, "minItems": 2, "maxItems": 2}]},
 }
@@ -123,7 +123,7 @@ class Term:
     at: tuple | None = None
     name: str | None = None
     grid: str = "all"
-    scale: float | None = None  # a cost term's fixed normaliser (None: its value at the feasible solution)
+    cost_scale: float | None = None  # a cost term's fixed normaliser (None: its value at the feasible solution)
 
     # -- per term ---------------------------------------------------------------------
     def value(self, nodes):  # pragma: no cover - interface
@@ -181,9 +181,9 @@ def _common(spec):
     at = spec.get("at")
     if at is not None and not isinstance(at, list):
         at = [at]
-    if "scale" in spec and spec.get("mode", "path") != "cost":
-        raise ValueError(f"scale (a cost term's normaliser) on a {spec.get('mode', 'path')} term")
+    if "cost_scale" in spec and spec.get("mode", "path") != "cost":
+        raise ValueError(f"cost_scale (a cost term's normaliser) on a {spec.get('mode', 'path')} term")
     return {"mode": spec.get("mode", "path"), "weight": float(spec.get("weight", 1.0)),
             "phases": tuple(spec["phases"]) if "phases" in spec else None, "at": tuple(at) if at is not None else None,
             "name": spec.get("name"), "grid": spec.get("grid", "all"),
-            "scale": float(spec["scale"]) if "scale" in spec else None}
+            "cost_scale": float(spec["cost_scale"]) if "cost_scale" in spec else None}

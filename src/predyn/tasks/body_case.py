@@ -312,7 +312,7 @@ def control_point_bounds(model, active, frozen, layout):
 def name_cost_terms(terms, params):
     """Give each cost term a name (its own, else its kind, numbered when repeated) and
     declare its weight and normaliser as NLP parameters `cost_weight:<name>` (default
-    the file's weight) and `cost_scale:<name>` (default the term's fixed `scale`, else 1):
+    the file's weight) and `cost_scale:<name>` (default the term's fixed `cost_scale`, else 1):
     a weighted sum of objectives changes by parameters only (a Pareto study reuses one
     build)."""
     cost = [t for t in terms if t.mode == "cost"]
@@ -324,7 +324,7 @@ def name_cost_terms(terms, params):
         raise ValueError(f"cost terms named more than once: {dup}")
     for t in cost:
         params.add(f"cost_weight:{t.name}", t.weight)
-        params.add(f"cost_scale:{t.name}", 1.0 if t.scale is None else t.scale)
+        params.add(f"cost_scale:{t.name}", 1.0 if t.cost_scale is None else t.cost_scale)
 
 
 def assemble_groups(body, layout, phases, terms, trc, params, closed_end, end_phase=None):

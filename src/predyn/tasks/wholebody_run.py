@@ -105,10 +105,10 @@ def cost_scales(setup, x, params=None):
     """The normalisation N(f) = f / f(x) of each cost term at a reference point x (the
     feasible solution): {'cost_scale:<name>': value}. A weighted sum of normalised terms
     compares objectives of different units (book eq. 8.19, after Marler and Arora 2005's
-    normalisation by a reference value). Terms with a fixed `scale` in the task file keep
+    normalisation by a reference value). Terms with a fixed `cost_scale` in the task file keep
     it (their parameter's default), so their weights mean the same whichever feasible point
     a case's first stage finds (another guess, another body, a study's condition)."""
-    fixed = {t.name for t in setup.terms if t.mode == "cost" and t.scale is not None}
+    fixed = {t.name for t in setup.terms if t.mode == "cost" and t.cost_scale is not None}
     return {f"cost_scale:{n}": max(v, 1e-12) for n, v in term_costs(setup, x, params).items() if n not in fixed}
 
 
