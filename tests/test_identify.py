@@ -203,15 +203,16 @@ def test_cost_terms_are_numbered_among_the_unnamed_of_their_kind():
         def add(self, name, value):
             self.values[name] = value
 
-    def term(kind, name=None, weight=1.0, mode="cost"):
-        return NS(kind=kind, name=name, weight=weight, mode=mode)
+    def term(kind, name=None, weight=1.0, mode="cost", cost_scale=None):
+        return NS(kind=kind, name=name, weight=weight, mode=mode, cost_scale=cost_scale)
 
-    terms = [term("joint_torques"), term("joint_torques", mode="path"), term("joint_torques", "effort_hip", 0.2)]
+    terms = [term("joint_torques"), term("joint_torques", mode="path"), term("joint_torques", "effort_hip", 0.2, cost_scale=0.3)]
     params = Params()
     name_cost_terms(terms, params)
     assert [t.name for t in terms if t.mode == "cost"] == ["joint_torques", "effort_hip"]
+    # a fixed normaliser (cost_scale in the task file) is its parameter's default
     assert params.values == {"cost_weight:joint_torques": 1.0, "cost_scale:joint_torques": 1.0,
-                             "cost_weight:effort_hip": 0.2, "cost_scale:effort_hip": 1.0}
+                             "cost_weight:effort_hip": 0.2, "cost_scale:effort_hip": 0.3}
     two = [term("joint_torques"), term("dof_value", "pelvis"), term("joint_torques")]
     name_cost_terms(two, Params())
     assert [t.name for t in two] == ["joint_torques_1", "pelvis", "joint_torques_2"]

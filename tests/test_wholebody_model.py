@@ -451,7 +451,8 @@ def test_dof_groups_are_declared_once_in_the_model():
     body = [*g["virtual"], *g["legs"], *g["arms"], *g["spine"], *g["neck"]]
     assert sorted(body) == sorted(skel.dof_names) and len(body) == skel.ndof == 55
     assert list(g["legs"]) == [*g["leg_r"], *g["leg_l"]] and list(g["arms"]) == [*g["arm_r"], *g["arm_l"]]
-    assert set(g["determinants"]) <= set(g["determinants_lifting"])
+    # the lifting determinants: walking's but the hips' adduction, and the trunk and arms
+    assert set(g["determinants"]) - {"hip_adduction_r", "hip_adduction_l"} <= set(g["determinants_lifting"])
     assert skel.dof_group("determinants")[:2] == ["hip_flexion_r", "hip_flexion_l"]
     with pytest.raises(KeyError, match="no DOF group"):
         skel.dof_group("tail")
