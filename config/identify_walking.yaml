@@ -17,7 +17,7 @@ identify:
     task: config/tasks/walking.yaml
     case: step
     # over the book's effort alone, as this fit was made: the task's joint-group efforts and pelvis term left out
-    drop_terms: [effort_hip, effort_knee, effort_trunk, pelvis_rotation]
+    drop_terms: [effort_hip, effort_knee, effort_trunk, pelvis_rotation, pelvis_obliquity, pelvis_tilt]
     terms: [joint_torques, pelvis_rotation, pelvis_list]
     add_terms:
       # a pelvis held facing forward and level (a stability criterion of the head-arms-trunk

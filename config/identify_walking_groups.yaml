@@ -18,7 +18,7 @@ identify:
     task: config/tasks/walking.yaml
     case: step
     # as this fit was made: without the task's pelvis term (identified after it, below)
-    drop_terms: [pelvis_rotation]
+    drop_terms: [pelvis_rotation, pelvis_obliquity, pelvis_tilt]
     terms: [joint_torques, effort_hip, effort_knee, effort_trunk]
     default: {joint_torques: 1.0, effort_hip: 0.0, effort_knee: 0.0, effort_trunk: 0.0}
     start: {joint_torques: 0.4, effort_hip: 0.2, effort_knee: 0.2, effort_trunk: 0.2}
@@ -42,6 +42,8 @@ identify:
     description: "walking step: effort + hip, knee and trunk efforts + pelvis rotation, fitted to subject01_walk1, tested on Schwartz 2008 Free"
     task: config/tasks/walking.yaml
     case: step
+    # without the task's obliquity and tilt terms (identified after it, below)
+    drop_terms: [pelvis_obliquity, pelvis_tilt]
     terms: [joint_torques, effort_hip, effort_knee, effort_trunk, pelvis_rotation]
     # the task's pelvis_rotation term (config/tasks/walking.yaml) is this fit's result; it
     # was run with the term added here (add_terms, weight 0) before the task had it
@@ -73,9 +75,9 @@ identify:
     task: config/tasks/walking.yaml
     case: step
     terms: [joint_torques, effort_hip, effort_knee, effort_trunk, pelvis_rotation, pelvis_obliquity, pelvis_tilt]
-    add_terms:
-      - {type: dof_value, name: pelvis_obliquity, dof: pelvis_list, value: 0.0, unit: deg, weight: 0.0}
-      - {type: dof_value, name: pelvis_tilt, dof: pelvis_tilt, value: 0.0, unit: deg, weight: 0.0}
+    # the task's pelvis_obliquity and pelvis_tilt terms (config/tasks/walking.yaml) are this
+    # fit's result; it was run with them added here (add_terms, weight 0, each normalised at
+    # the feasible solution) before the task had them
     default: {joint_torques: 0.192027, effort_hip: 0.416450, effort_knee: 0.269124, effort_trunk: 0.075521, pelvis_rotation: 0.046877, pelvis_obliquity: 0.0, pelvis_tilt: 0.0}
     # the obliquity and tilt terms small at the start: divided by their values at the
     # feasible solution (a nearly level pelvis there), a weight of 0.05 is already strong

@@ -87,26 +87,30 @@ loads:
 # convergence"); 8 were not converged
 transcription: {control_points: 12, between: 0, gauss: 4, phase_points: 3, dynamic_constraints: quadrature, compile: gcc}
 # the cost: the effort over every actuated DOF, the efforts of the hips, knees and trunk
-# (each joint_torques over those DOFs) and the pelvis's rotation (the integral of its angle
-# squared, a pelvis held facing forward), each divided by its value at a reference feasible
-# solution (normalise_objectives, book eq. 8.19): the `cost_scale` of each term, fixed, its value
-# at the feasible solution from which its weight was identified (the step's first stage
-# from the Schwartz guess, torque limits at the knots), so that every case, guess and
-# study condition minimises the same function (divided by its own feasible point's values
-# the weights meant up to 2.6 times more or less: docs/realism.md, "The cost's
-# normalisers"). Weights identified on subject01_walk1 at
-# 12 control points, Schwartz 2008 held out (config/identify_walking_groups.yaml, entry
-# walking_groups_pelvis_subject01; docs/realism.md, "The pelvis's rotation in the cost").
-# No physics term of this torque-driven model limits the pelvis's turn (ablations in
-# docs/realism.md: it costs no torque and lengthens the step at the pelvis); the pelvis
-# term stands for what does in people, with the size the training walk asks of it
+# (each joint_torques over those DOFs) and the pelvis's rotation, obliquity and tilt (the
+# integrals of those angles squared: a pelvis held facing forward, level and at its home
+# tilt), each divided by its `cost_scale`, fixed: its value at a reference feasible solution
+# (normalise_objectives, book eq. 8.19), so that every case, guess and study condition
+# minimises the same function (divided by each case's own feasible point's values the
+# weights meant up to 2.6 times more or less: docs/realism.md, "Torque limits between the
+# knots, and the cost's normalisers"). The first five scales are the step's first stage
+# from the Schwartz guess with the torque limits at the knots, the obliquity's and tilt's
+# the same with the limits as below. Weights identified on subject01_walk1 (its sagittal
+# and frontal determinants) at 12 control points, Schwartz 2008 held out
+# (config/identify_walking_groups.yaml, entry walking_pelvis_orientation_subject01;
+# docs/realism.md, "The pelvis's orientation in the cost"). No physics term of this
+# torque-driven model limits the pelvis's turn or list (ablations in docs/realism.md: the
+# turn costs no torque and lengthens the step at the pelvis); the pelvis terms stand for
+# what does in people, with the sizes the training walk asks of them
 normalise_objectives: true
 terms:
-  - {type: joint_torques, mode: cost, normalise: true, weight: 0.192027, cost_scale: 1.00135}
-  - {type: joint_torques, mode: cost, normalise: true, name: effort_hip, dofs: ["hip_*"], weight: 0.416450, cost_scale: 0.325807}
-  - {type: joint_torques, mode: cost, normalise: true, name: effort_knee, dofs: ["knee_*"], weight: 0.269124, cost_scale: 0.0514598}
-  - {type: joint_torques, mode: cost, normalise: true, name: effort_trunk, dofs: ["spine*", "neck*"], weight: 0.075521, cost_scale: 0.190421}
-  - {type: dof_value, mode: cost, name: pelvis_rotation, dof: pelvis_rotation, value: 0.0, unit: deg, weight: 0.046877, cost_scale: 0.0127506}
+  - {type: joint_torques, mode: cost, normalise: true, weight: 0.118379, cost_scale: 1.00135}
+  - {type: joint_torques, mode: cost, normalise: true, name: effort_hip, dofs: ["hip_*"], weight: 0.348602, cost_scale: 0.325807}
+  - {type: joint_torques, mode: cost, normalise: true, name: effort_knee, dofs: ["knee_*"], weight: 0.439753, cost_scale: 0.0514598}
+  - {type: joint_torques, mode: cost, normalise: true, name: effort_trunk, dofs: ["spine*", "neck*"], weight: 0.018236, cost_scale: 0.190421}
+  - {type: dof_value, mode: cost, name: pelvis_rotation, dof: pelvis_rotation, value: 0.0, unit: deg, weight: 0.047214, cost_scale: 0.0127506}
+  - {type: dof_value, mode: cost, name: pelvis_obliquity, dof: pelvis_list, value: 0.0, unit: deg, weight: 0.021438, cost_scale: 0.0118732}
+  - {type: dof_value, mode: cost, name: pelvis_tilt, dof: pelvis_tilt, value: 0.0, unit: deg, weight: 0.006378, cost_scale: 0.0686496}
   # torque limits: the legs' (hips, knees, ankles, which gait brings to them) at every
   # quadrature point as well as the knots and phase ends, the other DOFs' at the knots and
   # phase ends only (908 rows for all of them there; 1888 held everywhere). All held at the
