@@ -194,6 +194,10 @@ VARIANTS = {
     **{f"joint_acceleration_{w:g}": _with({"type": "joint_acceleration", "mode": "cost", "weight": float(w)}) for w in (0.01, 0.1)},
     "pelvis_held": lambda d: _terms(d, add=[{"type": "dof_value", "mode": "path", "dof": "pelvis_rotation", "value": 0.0,
                                              "tolerance": 6.0, "unit": "deg"}]),
+    # a diagnosis: the leading knee nearly straight at heel strike (0..10 deg; Schwartz:
+    # about 5), where the step reaches it flexed 24 deg and the pelvis lists 15 deg
+    "knee_straight_at_heel_strike": lambda d: _terms(d, add=[{"type": "dof_value", "mode": "endpoint", "at": "end",
+                                                              "dof": "knee_flexion_r", "value": 5.0, "tolerance": 5.0, "unit": "deg"}]),
 }
 
 
