@@ -7,10 +7,9 @@ cost terms named in `drop_terms` left out (a fit over the task's other terms wit
 
 Each term is divided by its value at the feasible solution (`cost_scale:<name>`, book
 eq. 8.19), computed once so that the weights mean the same in every evaluation, or by
-its fixed `cost_scale` where the task file gives one (then the weights mean what the task's
-do). Each
-solve (predyn.tasks.wholebody_run.solve_stages) is warm started from the previous
-solution; a warm start that meets every constraint skips the feasibility stage.
+its fixed `cost_scale` where the task file gives one (then the weights mean what the
+task's do). Each solve (predyn.tasks.wholebody_run.solve_stages) is warm started from the
+previous solution; a warm start that meets every constraint skips the feasibility stage.
 
 Curves (deg) on 0..100 %: walking, the left side's stride of
 predyn.validate.walking.stride_curves (the step and its mirror; time-normalised);

@@ -458,7 +458,8 @@ def cycles_long(trial_name, t, dets, cycles, task):
     Walking: sided determinants on the cycles of their own foot; pelvic ones on every
     cycle, for a left cycle with pelvic_rotation, pelvic_obliquity and
     pelvic_lateral_displacement sign-flipped (ipsilateral side forward / up / to the right
-    positive, as normative tables present each side). Lifting: every determinant on the lift window."""
+    positive, as normative tables present each side). Lifting: every determinant on the
+    lift window."""
     import pandas as pd
 
     from predyn.mocap.events import normalize

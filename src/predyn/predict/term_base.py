@@ -49,7 +49,7 @@ COMMON_SCHEMA = {
              "description": "path terms: every constraint point (default), only the spline's knots, only those inside (0, 1), or only the points between them"},
     "name": {"type": "string", "description": "a cost term's name (its NLP parameters cost_weight:<name>, cost_scale:<name>)"},
     "cost_scale": {"type": "number", "exclusiveMinimum": 0,
-              "description": "a cost term's fixed normaliser (its value at a reference solution, in the term's units): the term is divided by it (with normalise_objectives: instead of by its value at the case's feasible solution)"},
+                   "description": "a cost term's fixed normaliser (its value at a reference solution, in the term's units): the term is divided by it (with normalise_objectives: instead of by its value at the case's feasible solution)"},
     "phases": {"type": "array", "items": {"type": "string"}, "minItems": 1},
     "at": {"oneOf": [{"type": ["string", "number"]}, {"type": "array", "items": {"type": ["string", "number"]}, "minItems": 2, "maxItems": 2}]},
 }

@@ -79,8 +79,9 @@ def determinants(model, q, task="walking", pelvis_reference="asis_psis"):
 
     Angles in degrees with the model's anatomical signs (positive = hip/knee/shoulder/elbow
     flexion, ankle dorsiflexion, hip adduction); pelvic_rotation = pelvis_rotation (right side
-    forward positive); pelvic_obliquity = -pelvis_list (right side up positive); pelvic_lateral_displacement (m) = the pelvis origin's distance to the right of
-    the trial's line of progression (lateral_displacement);
+    forward positive); pelvic_obliquity = -pelvis_list (right side up positive; walking
+    only, with the hips' adduction); pelvic_lateral_displacement (m) = the pelvis origin's
+    distance to the right of the trial's line of progression (lateral_displacement);
     trunk_flexion = the sum of the four spine flexions (thorax relative to the pelvis).
 
     pelvis_reference 'asis_psis' (default) measures pelvic tilt and hip flexion against the

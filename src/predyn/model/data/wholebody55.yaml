@@ -119,7 +119,8 @@ dofs:
 # DOF groups: the model's own names for sets of DOFs that tasks, the mocap stage and the
 # tests refer to (declared once here; copied into the model file, read as Skeleton.dof_groups).
 #   determinants: the DOFs the walking determinants read (hip/knee/ankle flexion, hip
-#   adduction, pelvis orientation); determinants_lifting (no hip adduction) adds the trunk, shoulder and elbow flexions.
+#   adduction, pelvis orientation); determinants_lifting (no hip adduction) adds the
+#   trunk, shoulder and elbow flexions.
 dof_groups:
   virtual: [pelvis_tx, pelvis_ty, pelvis_tz, pelvis_tilt, pelvis_list, pelvis_rotation]
   leg_r: [hip_flexion_r, hip_adduction_r, hip_rotation_r, knee_flexion_r, ankle_dorsiflexion_r, ankle_inversion_r, toe_flexion_r]
