@@ -169,7 +169,9 @@ def test_gcc_compiles_the_shared_inverse_dynamics_functions(monkeypatch, tmp_pat
     assert len(used) == cold._native.compiled == (2 + 5 if has_tcc else 2)  # tcc: the path's gradient, Jacobians and Hessians
     _, _, warm = _problem(split=True, compiler="gcc")
     warm._hessian()
-    assert warm._native.cache_hits == cold._native.compiled and warm._native.derive_s == 0.0
+    assert warm._native.cache_hits == cold._native.compiled
+    if has_tcc:  # without tcc the functions gcc does not compile are derived again (AD, in derive_s)
+        assert warm._native.derive_s == 0.0
     rng = np.random.default_rng(4)
     for _ in range(2):
         xv, pv = rng.uniform(-1, 1, lay.n_x), rng.uniform(0.5, 2.0, 2)

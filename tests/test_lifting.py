@@ -331,6 +331,38 @@ def test_default_lift_physics_on_the_profile_grid(solved):
 
 
 @pytest.mark.slow
+def test_primal_dual_warm_start_reaches_the_primal_warm_starts_optimum(solved):
+    """Cost weights moved by +5 % / -5 % from the default optimum: started from that
+    optimum with its multipliers, the optimal stage ends at the same J (to 1e-5) as the same
+    start without them (IPOPT's default initialisation, the oracle), in far fewer
+    iterations (measured 9 against 65; for larger moves the gain shrinks:
+    benchmarks/bench_warm_start.py); both skip the feasibility stage (the optimum is
+    feasible)."""
+    from predyn.tasks.named import named_multipliers, named_trajectory
+    from predyn.tasks.wholebody_run import cost_scales, normalises_objectives, solve_stages
+
+    setup, stages, _ = solved
+    feas, opt = stages["feasible"], stages["optimal"]
+    P = setup.params
+    params = cost_scales(setup, feas["x"]) if normalises_objectives(setup.case) else {}
+    for name, factor in (("cost_weight:effort", 1.05), ("cost_weight:stability", 0.95)):
+        params[name] = factor * float(opt["p"][P.slice(name)][0])
+    with_lam = named_trajectory(setup, opt["x"], opt)
+    assert named_multipliers(setup, with_lam, opt["p"]) is not None
+    runs = {}
+    for kind, start in (("primal", named_trajectory(setup, opt["x"])), ("primal-dual", with_lam)):
+        st = dict(solve_stages(setup, params, start=start))
+        assert st["feasible"]["iterations"] == 0 and st["feasible"]["status"] == "feasible (warm start)"
+        assert st["optimal"]["success"], (kind, st["optimal"]["status"])
+        assert st["optimal"]["warm_start"] == kind
+        runs[kind] = st["optimal"]
+    assert runs["primal-dual"]["objective"] == pytest.approx(runs["primal"]["objective"], rel=1e-5)
+    assert runs["primal-dual"]["objective"] != pytest.approx(opt["objective"], rel=1e-3)  # the weights moved it
+    assert runs["primal-dual"]["iterations"] < 0.5 * runs["primal"]["iterations"]
+    assert runs["primal-dual"]["max_violation"] < 1e-6
+
+
+@pytest.mark.slow
 def test_rest_ends_tie_exactly_the_released_control_points(setup):
     """A rest end (q' = 0; with accelerations q'' = 0 too) of the clamped spline involves
     only the end control point and the released ones (basis rows, independent of the

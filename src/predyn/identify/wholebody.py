@@ -9,7 +9,8 @@ Each term is divided by its value at the feasible solution (`cost_scale:<name>`,
 eq. 8.19), computed once so that the weights mean the same in every evaluation, or by
 its fixed `cost_scale` where the task file gives one (then the weights mean what the
 task's do). Each solve (predyn.tasks.wholebody_run.solve_stages) is warm started from the
-previous solution; a warm start that meets every constraint skips the feasibility stage.
+previous solution and its multipliers: a warm start that meets every constraint skips the
+feasibility stage and its optimal stage starts from the primal-dual point.
 
 Curves (deg) on 0..100 %: walking, the left side's stride of
 predyn.validate.walking.stride_curves (the step and its mirror; time-normalised);
@@ -121,7 +122,7 @@ class WholeBodyPredictor:
         opt = out["optimal"]
         use = opt if opt["success"] else out["feasible"]
         if opt["success"]:
-            self._last = named_trajectory(self.setup, opt["x"])
+            self._last = named_trajectory(self.setup, opt["x"], opt)
         ev = evaluate_grid(self.setup, use["x"], use["p"], int(self.task_obj.data.get("output", {}).get("profile_points", 101)))
         solve_s = float(out["feasible"]["solve_s"]) + float(opt["solve_s"])
         return self.curves(ev), {"success": bool(opt["success"]), "status": str(opt["status"]), "solve_s": solve_s}

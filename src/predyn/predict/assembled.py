@@ -739,22 +739,26 @@ class AssembledNLP:
         vx = np.maximum(np.maximum(self.lbx - x, x - self.ubx), 0.0)
         return float(max(v[k], vx.max(initial=0.0))), self.glabels[k] if v[k] >= vx.max(initial=0.0) else "variable bounds"
 
-    def solve(self, x0, p, stage, options=None, scale=None):
+    def solve(self, x0, p, stage, options=None, scale=None, lam=None):
         """Solve from flat x0 with parameters p (IPOPT options over the build's; scale:
-        per-variable d, x = d z, default 1); returns a dict with the solver's outcome (x
-        unscaled)."""
+        per-variable d, x = d z, default 1; lam: (lam_g (n_g,), lam_x (n_x,)) initial
+        multipliers of the objective f as p gives it, lam_x per unit of x, for IPOPT's
+        warm_start_init_point); returns a dict with the solver's outcome (x unscaled, and
+        the multipliers `lam_g`, `lam_x` in the same convention)."""
         solver = self.solver_for(options)
         d = np.ones(self.layout.n_x) if scale is None else np.asarray(scale, float)
         x0 = np.clip(np.asarray(x0, float), self.lbx, self.ubx)
         self.progress(f"[{stage}] solving with IPOPT ({self.n_variables} variables, {self.n_constraints} constraints)")
+        kw = {} if lam is None else {"lam_g0": np.asarray(lam[0], float), "lam_x0": d * np.asarray(lam[1], float)}
         t0, c0 = time.perf_counter(), time.process_time()
-        res = solver(x0=x0 / d, p=np.concatenate([p, d]), lbx=self.lbx / d, ubx=self.ubx / d, lbg=self.lbg, ubg=self.ubg)
+        res = solver(x0=x0 / d, p=np.concatenate([p, d]), lbx=self.lbx / d, ubx=self.ubx / d, lbg=self.lbg, ubg=self.ubg, **kw)
         solve_s, solve_cpu_s = time.perf_counter() - t0, time.process_time() - c0
         st = solver.stats()
         xf = np.clip(d * np.asarray(res["x"]).ravel(), self.lbx, self.ubx)
         viol, where = self.violation(xf, p)
         out = {"status": st["return_status"], "success": bool(st["success"]), "iterations": int(st["iter_count"]),
                "solve_s": solve_s, "x": xf, "f": float(res["f"]), "max_violation": viol, "worst_constraint": where,
+               "lam_g": np.asarray(res["lam_g"], float).ravel(), "lam_x": np.asarray(res["lam_x"], float).ravel() / d,
                "timing": {"solve_cpu_s": solve_cpu_s, **solve_timing(st, self._timing_files.get(id(solver)))}}
         self.progress(f"[{stage}] {out['status']} after {out['iterations']} iterations, {solve_s:.2f} s (max violation {viol:.2e} at {where})")
         return out

@@ -114,11 +114,12 @@ class Continuation:
         """The point's NLP parameters with the shared normalisation (once it exists)."""
         return {**params, **(self.shared or {})}
 
-    def keep(self, setup, key, x):
-        """Keep a successful point's solution x as a start for later points."""
+    def keep(self, setup, key, x, result=None):
+        """Keep a successful point's solution x as a start for later points (with its
+        multipliers when `result`, its optimal stage's dict, is given)."""
         from predyn.tasks.named import named_trajectory
 
-        self.optima[key] = named_trajectory(setup, x)
+        self.optima[key] = named_trajectory(setup, x, result)
         return self.optima[key]
 
     def start(self, key):

@@ -163,7 +163,7 @@ def pareto_front(task, case="box_9kg", w1_values=DEFAULT_W1, root=".", progress=
         say(f"pareto w1 = {w1:g}: {opt['status']}, effort {e:.6g} s, stability {s:.6g} m^2 s, "
             f"{int(opt['iterations'])} iterations, {wall:.1f} s wall")
         if ok:
-            cont.keep(setup, w1, opt["x"])
+            cont.keep(setup, w1, opt["x"], opt)
         return {"w1": w1, "w2": 1.0 - w1, EFFORT: e, STABILITY: s,
                 "effort_normalised": e / sc.get(f"cost_scale:{EFFORT}", np.nan),
                 "stability_normalised": s / sc.get(f"cost_scale:{STABILITY}", np.nan),
@@ -510,7 +510,7 @@ class LiftPredictor:
         # model takes target loads in [0, 1]
         self.calls[-1]["max_raw_intensity"] = float(max(np.max(v) for v in tl.values()))
         tl = {r: np.clip(v, 0.0, 1.0) for r, v in tl.items()}
-        self.start = self.cont.keep(setup, "previous lift", use["x"])
+        self.start = self.cont.keep(setup, "previous lift", use["x"], use if use is opt else None)
         status = str(opt["status"]) if opt["success"] else f"feasible only (optimal: {opt['status']})"
         return LiftOutcome(True, status, np.asarray(ev["t"], float), tl, m["hip_flexion_deg"], m["knee_flexion_deg"],
                            m["peak_tau_lumbar_Nm"])

@@ -18,7 +18,7 @@ import pandas as pd
 from predyn.dynamics import ground
 from predyn.predict.evaluation import NodeData
 from predyn.tasks.case_tables import SUMMARY_UNITS, profiles_table, write_case_tables
-from predyn.tasks.named import map_named, named_trajectory
+from predyn.tasks.named import map_named, named_multipliers, named_trajectory
 from predyn.tasks.phases import mirror_name
 
 
@@ -30,10 +30,29 @@ def stage_options(setup, stage):
 
 
 FEASIBLE_TOL = 1e-8  # constraint units (m, rad, N m / limit)
+# A warm start this close to feasible (a neighbour's optimum: IPOPT's tolerance holds for its
+# scaled rows, so in their own units its optima come to ~1e-9..1e-6) goes straight to the
+# optimal stage; a constant-objective solve from it would only drift along the optimum's
+# flat directions. 1e-5 m, rad or of a torque limit is below anything measured.
+WARM_START_TOL = 1e-5
+# IPOPT from a primal-dual warm start (the start's multipliers, same constraint rows): the
+# barrier starts small and the point is not pushed off its active bounds. box_9kg with its
+# two cost weights moved by exp(0.3 N(0, 1)): 7-9 iterations instead of 72-75, J equal to
+# 7 digits (benchmarks/bench_warm_start.py).
+WARM_START_IPOPT = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-4,
+                    "ipopt.warm_start_bound_push": 1e-9, "ipopt.warm_start_bound_frac": 1e-9,
+                    "ipopt.warm_start_slack_bound_push": 1e-9, "ipopt.warm_start_slack_bound_frac": 1e-9,
+                    "ipopt.warm_start_mult_bound_push": 1e-9}
 
 
 def solve_stages(setup, params=None, progress=None, start=None):
-    """Run both stages; returns [(stage, result dict, named trajectory)] and the rows."""
+    """Run both stages; returns [(stage, result dict)].
+
+    start: a named trajectory to start from instead of the task's initial guess. One
+    within WARM_START_TOL of feasible skips the feasibility stage; if it also carries its
+    solution's multipliers (named_trajectory(setup, x, result)) for these constraint rows,
+    the optimal stage starts from that primal-dual point (the case's options, WARM_START_IPOPT
+    over them)."""
     progress = progress or (lambda m: None)
     nlp, P = setup.nlp, setup.params
     params = dict(params or {})
@@ -41,10 +60,10 @@ def solve_stages(setup, params=None, progress=None, start=None):
     x0 = setup.layout.pack(setup.initial_guess()) if start is None else map_named(setup, start)
     p_feas = P.pack({**params, "objective_weight": 0.0})
     viol0, where0 = nlp.violation(np.clip(x0, nlp.lbx, nlp.ubx), p_feas) if start is not None else (np.inf, "")
-    if viol0 < FEASIBLE_TOL:
-        # a warm start that already meets every constraint (a Pareto point from its
-        # neighbour's optimum) is the feasible stage's answer: a constant-objective solve
-        # would only move it off that optimum
+    warm = viol0 < WARM_START_TOL
+    if warm:
+        # a warm start that meets every constraint (a Pareto point from its neighbour's
+        # optimum, an identification's previous solve) is the feasible stage's answer
         feas = {"status": "feasible (warm start)", "success": True, "iterations": 0, "solve_s": 0.0,
                 "x": np.clip(x0, nlp.lbx, nlp.ubx), "f": 0.0, "max_violation": viol0, "worst_constraint": where0}
     else:
@@ -73,7 +92,12 @@ def solve_stages(setup, params=None, progress=None, start=None):
     p_opt = P.pack({**params, "objective_weight": 1.0, "objective_scale": max(abs(j0), 1e-9)})
     t0 = time.perf_counter()
     scale = nlp.jacobi_scale(x1, p_opt) if setup.case.get("transcription", {}).get("scaling", "jacobi") == "jacobi" else None
-    opt = nlp.solve(x1, p_opt, "optimal", stage_options(setup, "optimal"), scale=scale)
+    lam = named_multipliers(setup, start, p_opt) if warm else None
+    # over the case's options: its mu_init is for a cold start (lifting's 1e-3: 44 iterations
+    # where 1e-4 takes 7-9 from the same primal-dual point)
+    options = {**stage_options(setup, "optimal"), **(WARM_START_IPOPT if lam is not None else {})}
+    opt = nlp.solve(x1, p_opt, "optimal", options, scale=scale, lam=lam)
+    opt["warm_start"] = "primal-dual" if lam is not None else ("primal" if start is not None else "none")
     opt["wall_s"] = time.perf_counter() - t0
     opt["objective"] = float(nlp.fg(opt["x"], p_one)[0])
     opt["p"] = p_opt
