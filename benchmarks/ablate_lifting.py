@@ -12,6 +12,8 @@ docs/realism.md it ends upright and the stoop case's grip has its reach: `before
 is the task without both). No variant is fitted to the trials: each changes one modelling decision and the table
 shows what that does. Prints a table and writes results/benchmarks/lifting_ablation.parquet
 (variant, trial, determinant, rms_deg, r2, end_predicted_deg, end_measured_deg, J, its, status).
+`--warm-from V` solves variant V first and starts every other variant from its solution
+(a variant that does not converge from the initial guess, started near the task's optimum).
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ sys.path.insert(0, str(REPO / "src"))
 from variant_task import variant_task  # noqa: E402
 from predyn.io import read_table, write_table  # noqa: E402
 from predyn.tasks.lifting import build_lifting_case, load_lifting_task  # noqa: E402
+from predyn.tasks.named import named_trajectory  # noqa: E402
 from predyn.tasks.wholebody_run import evaluate_grid, grf_table, grid_profiles, solve_stages  # noqa: E402
 from predyn.validate import lifting as vl  # noqa: E402
 
@@ -110,6 +113,10 @@ VARIANTS = {
     # lumbar passive stiffness alone (Anderson 1999's lumbar set on the summed spine
     # flexion, config/passive/lumbar_only written by this script from anderson1999.yaml)
     "lumbar_passive": lambda d: {**d, "passive_moments": {"table": str(_lumbar_table())}},
+}},
+    "passive_continued": lambda d: {**d, "passive_moments": {"table": "config/passive/anderson1999.yaml", "continuation": [0.0, 1.0]}},
+    "passive_continued_3": lambda d: {**d, "passive_moments": {"table": "config/passive/anderson1999.yaml",
+                                                               "continuation": [0.0, 0.5, 1.0]}},
 }
 
 
@@ -136,11 +143,13 @@ def trials_input(config_path=REPO / "config" / "config.yaml", data_dir=REPO.pare
     return out
 
 
-def run_variant(name, fn, case, trials):
+def run_variant(name, fn, case, trials, start=None):
+    """Rows of one variant and its solution (a named trajectory); start: a named trajectory
+    to start from (another variant's optimum) instead of the task's initial guess."""
     with variant_task(REPO / "config" / "tasks" / "lifting.yaml", fn, load_lifting_task) as task:
         t0 = time.perf_counter()
         setup = build_lifting_case(task, case, root=REPO)
-        stages = dict(solve_stages(setup))
+        stages = dict(solve_stages(setup, start=start))
         wall = time.perf_counter() - t0
     use = "optimal" if stages["optimal"]["success"] else "feasible"
     sol = stages[use]
@@ -167,8 +176,8 @@ def run_variant(name, fn, case, trials):
                          "end_predicted_deg": float(np.asarray(pc)[-1]) if pc is not None else np.nan,
                          "end_measured_deg": float(np.asarray(tc)[-1]) if tc is not None else np.nan,
                          "objective": float(sol["objective"]), "optimal_iterations": int(stages["optimal"]["iterations"]),
-                         "status": str(sol["status"]), "wall_s": wall, **end})
-    return rows
+                         "status": str(sol["status"]), "wall_s": wall, "warm_from": "" if start is None else "yes", **end})
+    return rows, named_trajectory(setup, sol["x"])
 
 
 def main():
@@ -176,13 +185,20 @@ def main():
     ap.add_argument("--variants", default="default")
     ap.add_argument("--case", default=CASE)
     ap.add_argument("--out", default=str(REPO / "results" / "benchmarks" / "lifting_ablation.parquet"))
+    ap.add_argument("--warm-from", default="", help="a variant solved first (from the initial guess) whose solution starts the others")
     args = ap.parse_args()
     trials = trials_input()
     out = Path(args.out)
-    rows = []
-    for name in args.variants.split(","):
-        print(f"[ablate] {name}: building and solving", flush=True)
-        rows += run_variant(name, VARIANTS[name], args.case, trials)
+    rows, start = [], None
+    names = args.variants.split(",")
+    if args.warm_from:
+        names = [args.warm_from] + [n for n in names if n != args.warm_from]
+    for name in names:
+        print(f"[ablate] {name}: building and solving" + (f" from {args.warm_from}'s solution" if start is not None else ""), flush=True)
+        new, sol = run_variant(name, VARIANTS[name], args.case, trials, start)
+        rows += new
+        if name == args.warm_from:
+            start = sol
         r = [x for x in rows if x["variant"] == name][0]
         print(f"[ablate] {name}: J {r['objective']:.4f}, {r['feasible_iterations']}+{r['optimal_iterations']} its, {r['wall_s']:.0f} s, "
               f"{r['status']}; end pelvis_tilt {r['end_pelvis_tilt_deg']:.1f}, spine flexion sum {r['end_spine_flexion_sum_deg']:.1f} deg", flush=True)

@@ -36,9 +36,9 @@ FEASIBLE_TOL = 1e-8  # constraint units (m, rad, N m / limit)
 # flat directions. 1e-5 m, rad or of a torque limit is below anything measured.
 WARM_START_TOL = 1e-5
 # IPOPT from a primal-dual warm start (the start's multipliers, same constraint rows): the
-# barrier starts small and the point is not pushed off its active bounds. box_9kg with its
-# two cost weights moved by exp(0.3 N(0, 1)): 7-9 iterations instead of 72-75, J equal to
-# 7 digits (benchmarks/bench_warm_start.py).
+# barrier starts small and the point is not pushed off its active bounds. box_9kg, its
+# effort weight times m and stability's over m (benchmarks/bench_warm_start.py): m = 1.05,
+# 9 iterations instead of 63; 1.3, 44 instead of 80; 2, 37 against 34; the same J.
 WARM_START_IPOPT = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-4,
                     "ipopt.warm_start_bound_push": 1e-9, "ipopt.warm_start_bound_frac": 1e-9,
                     "ipopt.warm_start_slack_bound_push": 1e-9, "ipopt.warm_start_slack_bound_frac": 1e-9,
