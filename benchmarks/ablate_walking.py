@@ -95,6 +95,9 @@ VARIANTS = {
     "passive": lambda d: {**d, "passive_moments": {"table": "config/passive/anderson1999.yaml"}},
     "riener_edrich": lambda d: {**d, "passive_moments": {"table": "config/passive/riener_edrich1999.yaml"}},
     "free_moment": _with({"type": "free_moment", "mode": "path", "max_ratio_m": 0.01}),
+    # the ZMP's speed bounded (predyn.predict.terms.ZmpSpeed): the predicted step moves it
+    # at up to 19 m/s at the end of the double support (benchmarks/zmp_speed.py)
+    **{f"zmp_speed_{v:g}": _with({"type": "zmp_speed", "mode": "path", "max_m_s": v}) for v in (2.5, 5.0, 10.0)},
     "no_free_moment": lambda d: _terms(d, drop=("free_moment",)),
     # the effort on each joint's moment vector (anatomical axes) instead of on the Euler
     # DOFs' generalized torques

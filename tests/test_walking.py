@@ -276,3 +276,38 @@ def test_case_term_options_and_weights(tmp_path):
         path.write_text(yaml.safe_dump(data))
         with pytest.raises(InputError, match="cases.bad." + next(iter(bad))):
             build_wholebody_case(load_wholebody_task(path), "bad", root=REPO)
+
+
+def test_zmp_speed_rows_are_the_zmps_difference_quotient(tmp_path):
+    """zmp_speed (predyn.predict.terms.ZmpSpeed) at a generic trajectory (the initial
+    guess): at every pair of times (u, u + step) of its groups, its rows are
+    (ZMP(u + step) - ZMP(u)) / (step T) of the output grid's functions (another code
+    path: wholebody_run's output function at each time alone), bounded by +-max_m_s; the
+    pairs cover each supported phase's constraint and quadrature points."""
+    import yaml
+
+    from predyn.tasks.wholebody_run import _output_function, _phase_of
+
+    data = yaml.safe_load((REPO / "config" / "tasks" / "walking.yaml").read_text())
+    data["terms"].append({"type": "zmp_speed", "mode": "path", "max_m_s": 4.0, "step": 0.02})
+    data["transcription"]["compile"] = "none"
+    path = tmp_path / "walking.yaml"
+    path.write_text(yaml.safe_dump(data))
+    setup = build_wholebody_case(load_wholebody_task(path), "step", root=REPO)
+    nlp, lay = setup.nlp, setup.layout
+    x, p = lay.pack(setup.initial_guess()), setup.params.pack({})
+    g = np.asarray(nlp.fg(x, p)[1]).ravel() * np.abs(nlp.gscale)
+    groups, k0, checked = [], 0, 0
+    for grp in nlp.groups:
+        if grp.name.startswith("zmp_speed_"):
+            groups.append(grp.name)
+            rows = g[k0 : k0 + grp.n * grp.n_g].reshape(grp.n, grp.n_g)
+            np.testing.assert_array_equal(grp.lb, -4.0)
+            np.testing.assert_array_equal(grp.ub, 4.0)
+            for (u0, u1), r in zip(grp.times, rows):
+                assert u1 - u0 == pytest.approx(0.02)
+                z = [np.asarray(_output_function(setup, _phase_of(setup, u))(lay.node_matrix([u]) @ x, p)[9]).ravel() for u in (u0, u1)]
+                np.testing.assert_allclose(r, (z[1] - z[0]) / (0.02 * lay.duration), rtol=1e-9, atol=1e-9)
+                checked += 1
+        k0 += grp.n * grp.n_g
+    assert groups == [f"zmp_speed_{ph.name}" for ph in setup.phases if ph.end > ph.start] and checked >= 20

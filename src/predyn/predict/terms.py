@@ -280,6 +280,50 @@ class ZmpSupport(Term):
 
 @register
 @dataclass
+class ZmpSpeed(Term):
+    """The ZMP's velocity in the ground plane (m/s) within +-max_m_s on each axis (x, z),
+    as the difference quotient (ZMP(u + step) - ZMP(u)) / (step T) at the constraint and
+    quadrature points u of each phase with a support (`step`: a fraction of the duration).
+
+    The centre of pressure of a foot moves at a finite speed: the heel pad's and shoe's
+    compliance and the legs spread the weight transfer over the double support. The
+    book's balance condition (the ZMP inside the support polygon) leaves its speed free,
+    and the predicted step moves it at up to 19 m/s at the end of the double support,
+    where subject01_walk1's whole-body centre of pressure never exceeds 4.3 m/s
+    (benchmarks/zmp_speed.py; docs/realism.md "The ZMP's speed at the phase switches").
+    Path mode only, fixed T; the assembler places it (grid "pairs") and sets dt_s."""
+
+    needs_dynamics = True
+    needs_support = True
+    kind = "zmp_speed"
+    modes = ("path",)
+    schema_props = {"max_m_s": {"type": "number", "exclusiveMinimum": 0, "description": "bound on each axis (m/s)"},
+                    "step": {"type": "number", "exclusiveMinimum": 0, "maximum": 0.1,
+                             "description": "the difference quotient's step, a fraction of the duration (default 0.01)"}}
+    max_speed: float = 5.0
+    step: float = 0.01
+    dt_s: float = 0.0  # step x T (s), set by the assembler
+
+    @classmethod
+    def from_spec(cls, spec, ctx):
+        return cls(**{**_common(spec), "grid": "pairs"}, max_speed=float(spec.get("max_m_s", 5.0)), step=float(spec.get("step", 0.01)))
+
+    def value(self, nodes):
+        a, b = nodes
+        if not self.dt_s > 0.0:
+            raise ValueError("zmp_speed: dt_s unset (the assembler sets it from the duration)")
+        (xa, za, _), (xb, zb, _) = a.zmp, b.zmp
+        return ca.vertcat((xb - xa) / self.dt_s, (zb - za) / self.dt_s)
+
+    def bounds(self, nodes):
+        return -self.max_speed, self.max_speed, 1.0
+
+    def labels(self, n):
+        return ["zmp_speed x", "zmp_speed z"]
+
+
+@register
+@dataclass
 class Friction(Term):
     """Ground reaction of each supporting foot inside the friction pyramid and pushing:
     mu F_y -+ F_x >= 0, mu F_y -+ F_z >= 0, F_y >= min_vertical (N, scaled by body weight)."""

@@ -365,6 +365,9 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end, end_ph
 
     na = len(body.active)
     at_quad = trc.get("dynamic_constraints", "grid") == "quadrature"
+    # terms on pairs of times (u, u + step): placed below, in no other group
+    pair_terms = [t for t in terms if t.grid == "pairs"]
+    terms = [t for t in terms if t.grid != "pairs"]
     for k_ph, ph in enumerate(phases):
         # the phase ending where this one starts: terms held on closed phases (the ZMP)
         # take both phases' rows at this first node
@@ -446,6 +449,22 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end, end_ph
             for at_end, u in ((False, ph.start), (True, ph.end)):
                 groups_out.append(_group(f"reaction_switch_{ph.name}_{'end' if at_end else 'start'}", body,
                                          [ReactionSwitch(at_end=at_end)], [], ph, np.array([[u]]), np.zeros(1), n_p, na))
+    for t in pair_terms:
+        if layout.free_time:
+            raise ValueError(f"term {t.kind!r}: a fixed duration (its difference quotient's step is a fraction of T)")
+        t = dataclasses.replace(t, dt_s=t.step * T)
+        for ph in phases:
+            if not t.applies_to(ph):
+                continue
+            # the constraint and quadrature points of the phase, each with its partner
+            # `step` later (inside the step; the partner may lie in the next phase: the
+            # ZMP of the total ground wrench is the same function there)
+            us = np.unique(np.round(np.concatenate([phase_path_nodes(ph), ug[[phase_of(u) is ph for u in ug]]]), 12))
+            us = us[us + t.step <= 1.0 + 1e-12]
+            us = us[[bool(phase_of(u + t.step).supports) for u in us]]
+            if us.size:
+                groups_out.append(_group(f"{t.kind}_{ph.name}", body, [t], [], ph, np.column_stack([us, us + t.step]),
+                                         np.zeros(us.size), n_p, na))
     times_named = {"start": 0.0, "end": 1.0}
     for k, t in enumerate(terms):
         if t.mode == "endpoint" or (t.mode == "cost" and t.at is not None):
