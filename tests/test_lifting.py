@@ -363,6 +363,35 @@ def test_primal_dual_warm_start_reaches_the_primal_warm_starts_optimum(solved):
 
 
 @pytest.mark.slow
+def test_a_failed_primal_dual_start_is_retried_from_the_primal_point(solved, monkeypatch):
+    """When the optimal stage from the primal-dual point fails (forced here), it is solved
+    again from the same point without the multipliers: the answer is the primal warm
+    start's, its iterations and solve time include the failed try's."""
+    from predyn.tasks.named import named_trajectory
+    from predyn.tasks.wholebody_run import cost_scales, normalises_objectives, solve_stages
+
+    setup, stages, _ = solved
+    feas, opt = stages["feasible"], stages["optimal"]
+    P = setup.params
+    params = cost_scales(setup, feas["x"]) if normalises_objectives(setup.case) else {}
+    params["cost_weight:effort"] = 1.05 * float(opt["p"][P.slice("cost_weight:effort")][0])
+    real, calls = setup.nlp.solve, []
+
+    def failing_with_multipliers(x0, p, stage, options=None, scale=None, lam=None):
+        out = real(x0, p, stage, options, scale=scale, lam=lam)
+        calls.append((lam is not None, out["iterations"]))
+        return {**out, "success": False, "status": "Maximum_Iterations_Exceeded"} if lam is not None else out
+
+    monkeypatch.setattr(setup.nlp, "solve", failing_with_multipliers)
+    retried = dict(solve_stages(setup, params, start=named_trajectory(setup, opt["x"], opt)))["optimal"]
+    primal = dict(solve_stages(setup, params, start=named_trajectory(setup, opt["x"])))["optimal"]
+    assert [c[0] for c in calls] == [True, False, False]
+    assert retried["success"] and retried["warm_start"] == "primal (primal-dual: Maximum_Iterations_Exceeded)"
+    assert retried["iterations"] == calls[0][1] + calls[1][1] == calls[0][1] + primal["iterations"]
+    assert retried["objective"] == pytest.approx(primal["objective"], rel=1e-12)
+
+
+@pytest.mark.slow
 def test_rest_ends_tie_exactly_the_released_control_points(setup):
     """A rest end (q' = 0; with accelerations q'' = 0 too) of the clamped spline involves
     only the end control point and the released ones (basis rows, independent of the

@@ -98,6 +98,16 @@ def solve_stages(setup, params=None, progress=None, start=None):
     options = {**stage_options(setup, "optimal"), **(WARM_START_IPOPT if lam is not None else {})}
     opt = nlp.solve(x1, p_opt, "optimal", options, scale=scale, lam=lam)
     opt["warm_start"] = "primal-dual" if lam is not None else ("primal" if start is not None else "none")
+    if lam is not None and not opt["success"]:
+        # the start's multipliers can mislead after a large change of the weights (an
+        # identification's simplex step: 800 iterations measured where the primal start
+        # converges): again from the same point with IPOPT's own initialisation
+        progress(f"[optimal] primal-dual warm start: {opt['status']}; again from the primal point")
+        first = opt
+        opt = nlp.solve(x1, p_opt, "optimal", stage_options(setup, "optimal"), scale=scale)
+        opt["warm_start"] = f"primal (primal-dual: {first['status']})"
+        opt["iterations"] += first["iterations"]
+        opt["solve_s"] += first["solve_s"]
     opt["wall_s"] = time.perf_counter() - t0
     opt["objective"] = float(nlp.fg(opt["x"], p_one)[0])
     opt["p"] = p_opt
