@@ -14,6 +14,9 @@ shows what that does. Prints a table and writes results/benchmarks/lifting_ablat
 (variant, trial, determinant, rms_deg, r2, end_predicted_deg, end_measured_deg, J, its, status).
 `--warm-from V` solves variant V first and starts every other variant from its solution
 (a variant that does not converge from the initial guess, started near the task's optimum).
+`--starts N` solves each variant from N starts: the initial guess, then N - 1 guesses
+with the inner control points perturbed (seeded; `--start-sd-deg`): the spread of the
+local optima (rows with `start` 0..N-1).
 """
 
 from __future__ import annotations
@@ -113,10 +116,6 @@ VARIANTS = {
     # lumbar passive stiffness alone (Anderson 1999's lumbar set on the summed spine
     # flexion, config/passive/lumbar_only written by this script from anderson1999.yaml)
     "lumbar_passive": lambda d: {**d, "passive_moments": {"table": str(_lumbar_table())}},
-}},
-    "passive_continued": lambda d: {**d, "passive_moments": {"table": "config/passive/anderson1999.yaml", "continuation": [0.0, 1.0]}},
-    "passive_continued_3": lambda d: {**d, "passive_moments": {"table": "config/passive/anderson1999.yaml",
-                                                               "continuation": [0.0, 0.5, 1.0]}},
 }
 
 
@@ -143,12 +142,30 @@ def trials_input(config_path=REPO / "config" / "config.yaml", data_dir=REPO.pare
     return out
 
 
-def run_variant(name, fn, case, trials, start=None):
+def perturbed_guess(setup, seed, sd_deg):
+    """The task's initial guess with its inner control points moved by N(0, sd_deg) deg
+    (revolute DOFs; translations by N(0, sd_deg / 10) cm), seeded, clipped to the bounds:
+    another start for the same problem. The ends (the static start and end postures) stay."""
+    guess = setup.initial_guess()
+    P = np.array(guess["P"], float)
+    rng = np.random.default_rng(seed)
+    rev = np.array([setup.model.joints[setup.model.joint_index(n)].revolute for n in setup.layout.dof_names])
+    sd = np.where(rev, np.radians(sd_deg), 0.001 * sd_deg)[:, None]
+    P[:, 1:-1] += sd * rng.standard_normal((P.shape[0], P.shape[1] - 2))
+    lb = setup.nlp.lbx[: P.size].reshape(P.shape, order="F")
+    ub = setup.nlp.ubx[: P.size].reshape(P.shape, order="F")
+    return {**guess, "P": np.clip(P, lb, ub)}
+
+
+def run_variant(name, fn, case, trials, start=None, perturb=None):
     """Rows of one variant and its solution (a named trajectory); start: a named trajectory
-    to start from (another variant's optimum) instead of the task's initial guess."""
+    to start from (another variant's optimum) instead of the task's initial guess;
+    perturb: (seed, sd_deg) for a perturbed initial guess (perturbed_guess)."""
     with variant_task(REPO / "config" / "tasks" / "lifting.yaml", fn, load_lifting_task) as task:
         t0 = time.perf_counter()
         setup = build_lifting_case(task, case, root=REPO)
+        if perturb is not None:
+            start = perturbed_guess(setup, *perturb)
         stages = dict(solve_stages(setup, start=start))
         wall = time.perf_counter() - t0
     use = "optimal" if stages["optimal"]["success"] else "feasible"
@@ -176,7 +193,8 @@ def run_variant(name, fn, case, trials, start=None):
                          "end_predicted_deg": float(np.asarray(pc)[-1]) if pc is not None else np.nan,
                          "end_measured_deg": float(np.asarray(tc)[-1]) if tc is not None else np.nan,
                          "objective": float(sol["objective"]), "optimal_iterations": int(stages["optimal"]["iterations"]),
-                         "status": str(sol["status"]), "wall_s": wall, "warm_from": "" if start is None else "yes", **end})
+                         "status": str(sol["status"]), "wall_s": wall, "warm_from": "" if start is None else "yes",
+                         "start": 0 if perturb is None else int(perturb[0]), **end})
     return rows, named_trajectory(setup, sol["x"])
 
 
@@ -186,6 +204,8 @@ def main():
     ap.add_argument("--case", default=CASE)
     ap.add_argument("--out", default=str(REPO / "results" / "benchmarks" / "lifting_ablation.parquet"))
     ap.add_argument("--warm-from", default="", help="a variant solved first (from the initial guess) whose solution starts the others")
+    ap.add_argument("--starts", type=int, default=1, help="solves per variant: the initial guess, then perturbed guesses (seeds 1, 2, ...)")
+    ap.add_argument("--start-sd-deg", type=float, default=10.0, help="the perturbation's SD (deg) of the inner control points")
     args = ap.parse_args()
     trials = trials_input()
     out = Path(args.out)
@@ -197,6 +217,15 @@ def main():
         print(f"[ablate] {name}: building and solving" + (f" from {args.warm_from}'s solution" if start is not None else ""), flush=True)
         new, sol = run_variant(name, VARIANTS[name], args.case, trials, start)
         rows += new
+        for k in range(1, args.starts):
+            print(f"[ablate] {name}: start {k} (initial guess perturbed by {args.start_sd_deg:g} deg)", flush=True)
+            more, _ = run_variant(name, VARIANTS[name], args.case, trials, perturb=(k, args.start_sd_deg))
+            rows += more
+            r = more[0]
+            print(f"[ablate] {name} start {k}: J {r['objective']:.4f}, {r['feasible_iterations']}+{r['optimal_iterations']} its, {r['status']}; "
+                  f"end pelvis_tilt {r['end_pelvis_tilt_deg']:.1f}, spine flexion sum {r['end_spine_flexion_sum_deg']:.1f} deg; "
+                  + ", ".join(f"{x['trial']} {x['determinant'].split('_')[0]} {x['rms_deg']:.1f}" for x in more
+                              if x["determinant"] in ("hip_flexion", "knee_flexion", "trunk_flexion")), flush=True)
         if name == args.warm_from:
             start = sol
         r = [x for x in rows if x["variant"] == name][0]
@@ -210,13 +239,15 @@ def main():
     if out.exists():
         prev = pd.read_parquet(out)
         table = pd.concat([prev[~prev["variant"].isin(table["variant"])], table], ignore_index=True)
+    if "start" not in table:
+        table["start"] = 0
+    table["start"] = table["start"].fillna(0).astype(int)
     out.parent.mkdir(parents=True, exist_ok=True)
     units = {c: ("deg" if c.endswith("_deg") else "s" if c == "wall_s" else "") for c in table.columns}
     write_table(out, table, units, {"reference": "Millard et al. 2017 stoop1, stoop2"})
     with pd.option_context("display.width", 200, "display.max_rows", 200):
-        print(table.pivot_table(index=["variant", "trial"], columns="determinant", values="rms_deg").round(1))
-        print(table.pivot_table(index=["variant", "trial"], columns="determinant", values="r2").round(2))
-        print(table.pivot_table(index=["variant", "trial"], columns="determinant", values="end_predicted_deg").round(1))
+        for values, digits in (("rms_deg", 1), ("r2", 2), ("end_predicted_deg", 1)):
+            print(table.pivot_table(index=["variant", "start", "trial"], columns="determinant", values=values).round(digits))
 
 
 if __name__ == "__main__":
