@@ -98,6 +98,11 @@ VARIANTS = {
     # the ZMP's speed bounded (predyn.predict.terms.ZmpSpeed): the predicted step moves it
     # at up to 19 m/s at the end of the double support (benchmarks/zmp_speed.py)
     **{f"zmp_speed_{v:g}": _with({"type": "zmp_speed", "mode": "path", "max_m_s": v}) for v in (2.5, 5.0, 10.0)},
+    # the stance heel stays within 2 mm of the ground through the fore-foot phase (the
+    # book's "heel off"): at the other foot's heel strike the trailing heel h m up
+    **{f"trailing_heel_off_{h:g}": (lambda h: lambda d: _terms(d, add=[{"type": "foot_clearance", "mode": "endpoint", "at": "end",
+                                                                       "min_height_m": h, "points": ["heel_med_l", "heel_lat_l"]}]))(h)
+       for h in (0.01, 0.02)},
     "no_free_moment": lambda d: _terms(d, drop=("free_moment",)),
     # the effort on each joint's moment vector (anatomical axes) instead of on the Euler
     # DOFs' generalized torques
