@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 import pandas as pd
+from bench_table import report
 
 from predyn.tasks.lifting import build_lifting_case, load_lifting_task
 from predyn.tasks.named import named_trajectory
@@ -59,11 +60,7 @@ def main(argv=None):
     ref = df[df.start == "primal"].set_index("move")
     df["ratio_iterations"] = df.iterations / df.move.map(ref.iterations)
     df["ratio_wall"] = df.wall_s / df.move.map(ref.wall_s)
-    print(df.to_string(index=False, float_format=lambda v: f"{v:.6g}"))
-    out = Path(a.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    df.to_parquet(out, index=False)
-    print(f"wrote {out}")
+    report(df, a.out)
 
 
 if __name__ == "__main__":

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from bench_table import report
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -58,11 +59,7 @@ def main(argv=None):
         m = z["phase"].to_numpy() == ph
         rows.append(row(src, str(ph), v[m], vx[m], vz[m]))
     df = pd.DataFrame(rows)
-    print(df.to_string(index=False, float_format=lambda x: f"{x:.2f}"))
-    out = Path(a.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    df.to_parquet(out, index=False)
-    print(f"wrote {out}")
+    report(df, a.out, "{:.2f}")
 
 
 if __name__ == "__main__":
