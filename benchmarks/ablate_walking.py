@@ -10,6 +10,8 @@ table and writes results/benchmarks/walking_ablation.parquet: one row per varian
 iterations, wall time, the ZMP check, and per determinant its peak (and range for the
 pelvis), the share of the cycle inside the +-1 SD band and R^2 at key frames.
 
+`--warm-from V` solves variant V first and starts the others from its solution.
+
 The Schwartz table is a test set for this diagnosis: no constant is tuned to it here; a
 variant changes physics or a cost normaliser to a cited value, and its effect is read off.
 """
@@ -29,6 +31,7 @@ sys.path.insert(0, str(REPO / "src"))
 
 from variant_task import variant_task  # noqa: E402
 from predyn.io import write_table  # noqa: E402
+from predyn.tasks.named import named_trajectory  # noqa: E402
 from predyn.tasks.wholebody import build_wholebody_case, load_wholebody_task  # noqa: E402
 from predyn.tasks.wholebody_run import evaluate_grid, grf_table, grid_profiles, solve_stages, zmp_checks  # noqa: E402
 from predyn.validate.walking import compare_to_schwartz, stride_curves  # noqa: E402
@@ -209,11 +212,12 @@ VARIANTS = {
 }
 
 
-def run_variant(name, fn, case, data_dir, seed=None, noise=0.03):
+def run_variant(name, fn, case, data_dir, seed=None, noise=0.03, start=None):
+    """(row, reference, curves) of one variant; start: a named trajectory to start from
+    (another variant's solution, `--warm-from`); seed: a perturbed initial guess."""
     with variant_task(REPO / "config" / "tasks" / "walking.yaml", fn, load_wholebody_task) as task:
         t0 = time.perf_counter()
         setup = build_wholebody_case(task, case, root=REPO, data_dir=data_dir)
-        start = None
         if seed is not None:
             # another start: the task's guess with every control point moved by N(0, noise)
             # (rad or m), fixed seed (N(0, 0.1): the feasibility stage failed from seed 1)
@@ -252,6 +256,8 @@ def run_variant(name, fn, case, data_dir, seed=None, noise=0.03):
     ref = {f"{r.quantity}:peak": r.peak_reference for r in cmp.itertuples(index=False)}
     ref.update({f"{r.quantity}:min": r.min_reference for r in cmp.itertuples(index=False)})
     row["_profiles"] = grid_profiles(setup, ev).assign(tau_passive=np.concatenate(list(ev["tau_passive"])))
+    row["_solution"] = named_trajectory(setup, opt["x"])
+    row["warm_from"] = "" if start is None or seed is not None else "yes"
     return row, ref, curves
 
 
@@ -279,15 +285,23 @@ def main():
     ap.add_argument("--starts", type=int, default=1, help="starts per variant: the task's guess, then perturbed ones (seeds 1..)")
     ap.add_argument("--noise", type=float, default=0.03, help="SD of the perturbed starts' control points (rad or m)")
     ap.add_argument("--out", default=str(REPO / "results" / "benchmarks" / "walking_ablation.parquet"))
+    ap.add_argument("--warm-from", default="", help="a variant solved first (from the guess) whose solution starts the others")
     args = ap.parse_args()
     rows, ref = [], {}
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    runs = [(v, s) for v in args.variants.split(",") for s in [None, *range(1, args.starts)]]
+    names = args.variants.split(",")
+    if args.warm_from:
+        names = [args.warm_from] + [n for n in names if n != args.warm_from]
+    runs = [(v, s) for v in names for s in [None, *range(1, args.starts)]]
+    warm = None
     for variant, seed in runs:
         name = variant if seed is None else f"{variant}@start{seed}"
-        print(f"[ablate] {name}: building and solving", flush=True)
-        row, ref, curves = run_variant(name, VARIANTS[variant], args.case, args.data_dir, seed, args.noise)
+        print(f"[ablate] {name}: building and solving" + (f" from {args.warm_from}'s solution" if warm is not None else ""), flush=True)
+        row, ref, curves = run_variant(name, VARIANTS[variant], args.case, args.data_dir, seed, args.noise, warm)
+        solution = row.pop("_solution")
+        if variant == args.warm_from and seed is None:
+            warm = solution
         row.pop("_profiles").to_parquet(out.with_name(f"{out.stem}_profiles_{name}.parquet"))
         rows.append(row)
         curves.assign(variant=name).to_parquet(out.with_name(f"{out.stem}_curves_{name}.parquet"))

@@ -94,6 +94,10 @@ VARIANTS = {
     "gauss_newton": {"transcription": {"cost_hessian": "gauss_newton"}},
     # the optimal stage's tolerance 1e-8 -> 1e-6 (the tail of its iterations)
     "opt_tol_1e-6": {"ipopt_optimal": {"tol": 1.0e-6, "constr_viol_tol": 1.0e-8}},
+    # lifting's exit (config/tasks/lifting.yaml): acceptable once the objective's relative
+    # change stays below 1e-6 over 5 iterations with the constraints met to 1e-8
+    "opt_acceptable_obj": {"ipopt_optimal": {"acceptable_iter": 5, "acceptable_obj_change_tol": 1.0e-6, "acceptable_constr_viol_tol": 1.0e-8,
+                                             "acceptable_compl_inf_tol": 1.0e-6, "acceptable_tol": 1.0e-2, "acceptable_dual_inf_tol": 1.0e10}},
 }
 _TERMS = yaml.safe_load((REPO / "config" / "tasks" / "walking.yaml").read_text())["terms"]
 _LIMITS = lambda t: t["type"] == "joint_torques" and t.get("mode") == "path"  # noqa: E731
