@@ -106,6 +106,9 @@ VARIANTS = {
     **{f"trailing_heel_off_{h:g}": (lambda h: lambda d: _terms(d, add=[{"type": "foot_clearance", "mode": "endpoint", "at": "end",
                                                                        "min_height_m": h, "points": ["heel_med_l", "heel_lat_l"]}]))(h)
        for h in (0.01, 0.02)},
+    # the same without the free-moment bound (its rows are the worst of the failed
+    # feasibility stage: torsional friction where a foot's vertical force is small)
+    "trailing_heel_off_0.01_no_free_moment": lambda d: VARIANTS["trailing_heel_off_0.01"](VARIANTS["no_free_moment"](d)),
     "no_free_moment": lambda d: _terms(d, drop=("free_moment",)),
     # the effort on each joint's moment vector (anatomical axes) instead of on the Euler
     # DOFs' generalized torques
