@@ -39,6 +39,12 @@ from predyn.validate.walking import compare_to_schwartz, stride_curves  # noqa: 
 ASIS_PSIS_TILT_DEG = 9.9  # the wholebody model's home ASIS-PSIS tilt (validate config)
 
 
+def _start_targets_within(d, tol_m):
+    """The start's foot targets (point_position, targets step_start) within +-tol_m."""
+    d["terms"] = [dict(t, tolerance_m=tol_m) if t.get("targets") == "step_start" else t for t in d["terms"]]
+    return d
+
+
 def _terms(d, add=(), drop=()):
     d["terms"] = [t for t in d["terms"] if t["type"] not in drop] + list(add)
     return d
@@ -109,6 +115,11 @@ VARIANTS = {
     # the same without the free-moment bound (its rows are the worst of the failed
     # feasibility stage: torsional friction where a foot's vertical force is small)
     "trailing_heel_off_0.01_no_free_moment": lambda d: VARIANTS["trailing_heel_off_0.01"](VARIANTS["no_free_moment"](d)),
+    # the start's foot targets (x, z of the trailing ball and toe as a flat foot has them: the
+    # remaining violation, 1.7 mm, of the heel-off variant without the free-moment bound)
+    # within 5 mm
+    "trailing_heel_off_0.01_targets_5mm": lambda d: _start_targets_within(VARIANTS["trailing_heel_off_0.01"](d), 0.005),
+    "start_targets_5mm": lambda d: _start_targets_within(d, 0.005),
     "no_free_moment": lambda d: _terms(d, drop=("free_moment",)),
     # the effort on each joint's moment vector (anatomical axes) instead of on the Euler
     # DOFs' generalized torques
