@@ -33,7 +33,7 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
-from variant_task import variant_task  # noqa: E402
+from variant_task import perturbed_start, variant_task  # noqa: E402
 from predyn.io import read_table, write_table  # noqa: E402
 from predyn.tasks.lifting import build_lifting_case, load_lifting_task  # noqa: E402
 from predyn.tasks.named import named_trajectory  # noqa: E402
@@ -146,15 +146,9 @@ def perturbed_guess(setup, seed, sd_deg):
     """The task's initial guess with its inner control points moved by N(0, sd_deg) deg
     (revolute DOFs; translations by N(0, sd_deg / 10) cm), seeded, clipped to the bounds:
     another start for the same problem. The ends (the static start and end postures) stay."""
-    guess = setup.initial_guess()
-    P = np.array(guess["P"], float)
-    rng = np.random.default_rng(seed)
     rev = np.array([setup.model.joints[setup.model.joint_index(n)].revolute for n in setup.layout.dof_names])
     sd = np.where(rev, np.radians(sd_deg), 0.001 * sd_deg)[:, None]
-    P[:, 1:-1] += sd * rng.standard_normal((P.shape[0], P.shape[1] - 2))
-    lb = setup.nlp.lbx[: P.size].reshape(P.shape, order="F")
-    ub = setup.nlp.ubx[: P.size].reshape(P.shape, order="F")
-    return {**guess, "P": np.clip(P, lb, ub)}
+    return perturbed_start(setup, setup.initial_guess(), seed, sd, keep_ends=True, clip=True)
 
 
 def run_variant(name, fn, case, trials, start=None, perturb=None):

@@ -29,7 +29,7 @@ import pandas as pd
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
-from variant_task import variant_task  # noqa: E402
+from variant_task import perturbed_start, variant_task  # noqa: E402
 from predyn.io import write_table  # noqa: E402
 from predyn.tasks.named import named_trajectory  # noqa: E402
 from predyn.tasks.wholebody import build_wholebody_case, load_wholebody_task  # noqa: E402
@@ -237,8 +237,7 @@ def run_variant(name, fn, case, data_dir, seed=None, noise=0.03, start=None):
             # (rad or m), fixed seed (N(0, 0.1): the feasibility stage failed from seed 1)
             from predyn.tasks.wholebody import initial_guess
 
-            P = initial_guess(setup)["P"]
-            start = {"P": P + noise * np.random.default_rng(seed).standard_normal(P.shape)}
+            start = {"P": perturbed_start(setup, initial_guess(setup), seed, noise)["P"]}
         stages = dict(solve_stages(setup, start=start))
         wall = time.perf_counter() - t0
     opt = stages["optimal"]

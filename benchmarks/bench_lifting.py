@@ -18,6 +18,7 @@ import time
 from pathlib import Path
 
 import pandas as pd
+from bench_table import report
 
 from predyn.predict.assembled import AssembledNLP
 from predyn.schemas import read_yaml
@@ -125,11 +126,7 @@ def main(argv=None):
     base = df[df["variant"] == "default"].groupby("case")["wall_s"].first()
     df["ratio"] = [r.wall_s / base[r.case] if r.case in base else float("nan") for r in df.itertuples()]
     pd.set_option("display.width", 200)
-    print(df.to_string(index=False, float_format=lambda v: f"{v:.2f}"))
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    df.to_parquet(out, index=False)
-    print(f"wrote {out}")
+    report(df, args.out, "{:.2f}")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""A task file with one change, for the ablation scripts (ablate_walking, ablate_lifting)."""
+"""A task file with one change, and perturbed starts, for the ablation scripts (ablate_walking,
+ablate_lifting)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 
@@ -20,3 +22,18 @@ def variant_task(task_file, change, load):
         path = Path(tmp) / Path(task_file).name
         path.write_text(yaml.safe_dump(data, sort_keys=False))
         yield load(path)
+
+
+def perturbed_start(setup, guess, seed, sd, keep_ends=False, clip=False):
+    """`guess` (a named trajectory) with its control points moved by N(0, sd) (sd: (n_a, 1)
+    or a scalar, rad or m), seeded: another start for the same problem. keep_ends: the
+    first and last control points unchanged (lifting's static start and end postures);
+    clip: to the variable bounds."""
+    P = np.array(guess["P"], float)
+    cols = slice(1, -1) if keep_ends else slice(None)
+    P[:, cols] += sd * np.random.default_rng(seed).standard_normal(P[:, cols].shape)
+    if clip:
+        lb = setup.nlp.lbx[: P.size].reshape(P.shape, order="F")
+        ub = setup.nlp.ubx[: P.size].reshape(P.shape, order="F")
+        P = np.clip(P, lb, ub)
+    return {**guess, "P": P}

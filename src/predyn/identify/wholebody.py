@@ -118,7 +118,9 @@ class WholeBodyPredictor:
         params = dict(params or {})
         p = {**params, **self._normalisation(params), **{f"cost_weight:{n}": float(weights[n]) for n in self.names}}
         out = dict(solve_stages(self.setup, p, progress=None, start=self._last))
-        self.n_solves += 1 + int(out["feasible"]["iterations"] > 0)
+        # the feasibility stage when it ran, and an optimal stage solved again without the
+        # start's multipliers (wholebody_run.solve_stages)
+        self.n_solves += 1 + int(out["feasible"]["iterations"] > 0) + int(out["optimal"].get("warm_start", "").startswith("primal ("))
         opt = out["optimal"]
         use = opt if opt["success"] else out["feasible"]
         if opt["success"]:
