@@ -45,6 +45,13 @@ def _start_targets_within(d, tol_m):
     return d
 
 
+def _trailing_ball_within(d, tol_m):
+    """The start's trailing ball targets (ball_med_r, ball_lat_r) within +-tol_m."""
+    d["terms"] = [dict(t, point_tolerance_m={"ball_med_r": tol_m, "ball_lat_r": tol_m}) if t.get("targets") == "step_start" else t
+                  for t in d["terms"]]
+    return d
+
+
 def _terms(d, add=(), drop=()):
     d["terms"] = [t for t in d["terms"] if t["type"] not in drop] + list(add)
     return d
@@ -120,6 +127,9 @@ VARIANTS = {
     # within 5 mm
     "trailing_heel_off_0.01_targets_5mm": lambda d: _start_targets_within(VARIANTS["trailing_heel_off_0.01"](d), 0.005),
     "start_targets_5mm": lambda d: _start_targets_within(d, 0.005),
+    # only the trailing ball points within 5 mm (they lie 2 cm from the toe joint's axis and
+    # move when the heel rises); the leading heel and the trailing toe as before
+    "trailing_ball_5mm_heel_off_0.01": lambda d: _trailing_ball_within(VARIANTS["trailing_heel_off_0.01"](d), 0.005),
     "no_free_moment": lambda d: _terms(d, drop=("free_moment",)),
     # the effort on each joint's moment vector (anatomical axes) instead of on the Euler
     # DOFs' generalized torques

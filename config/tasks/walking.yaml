@@ -145,7 +145,17 @@ terms:
     pairs: [{a: wrist_r, b: hip_r, radius_a_m: 0.04, radius_b_m: 0.08}, {a: wrist_l, b: hip_l, radius_a_m: 0.04, radius_b_m: 0.08}]
   - {type: symmetry, mode: endpoint, at: [start, end], accelerations: true}
   - {type: dof_value, mode: endpoint, at: mid_swing, dof: knee_flexion_r, value: 60.0, tolerance: 5.0, unit: deg}
-  - {type: point_position, mode: endpoint, at: start, targets: step_start, axes: [x, z]}
+  # the start's foot positions (the step length and width): the leading heel and the
+  # trailing toe where a neutral stance moved back has them; the trailing ball points within
+  # 5 mm: they lie 2 cm from the toe joint's axis, so a foot on its forefoot (heel raised)
+  # cannot put them where a flat foot has them. Held exactly (the book's form), they kept
+  # the trailing heel down and the pelvis listed +-15 deg at heel strike (docs/realism.md,
+  # "The list is a flat-footed terminal stance")
+  - {type: point_position, mode: endpoint, at: start, targets: step_start, axes: [x, z], point_tolerance_m: {ball_med_r: 0.005, ball_lat_r: 0.005}}
+  # terminal stance: the trailing heel is off the ground when the other foot strikes (heel
+  # rise precedes the other side's initial contact: Perry & Burnfield 2010, Gait Analysis,
+  # 2nd ed., ch. 4, terminal stance 31-50 % of the cycle); 1 cm, a lower bound, not a fit
+  - {type: foot_clearance, mode: endpoint, at: heel_strike, points: trailing_heel, min_height_m: 0.01}
 initial:
   normative: {speed_group: Free}  # hip, knee, ankle flexion and hip adduction (deg) when data_dir has them
   # otherwise (and for the other DOFs) degrees, m for pelvis_tx: the pelvis moves one step; the front (left) leg swings back

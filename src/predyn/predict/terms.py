@@ -159,7 +159,9 @@ class FootClearance(Term):
     """Foot points not in contact in the node's phase: height >= min_height_m (m)."""
 
     kind = "foot_clearance"
-    schema_props = {"min_height_m": {"type": "number", "minimum": 0}, "points": {"type": "array", "items": {"type": "string"}}}
+    schema_props = {"min_height_m": {"type": "number", "minimum": 0},
+                    "points": {"oneOf": [{"type": "array", "items": {"type": "string"}},
+                                         {"enum": ["trailing_heel"], "description": "walking, at: heel_strike: the foot still on the ground"}]}}
     min_height: float = 0.0
     points: tuple = ()
 
@@ -476,22 +478,34 @@ class DofValue(Term):
 @dataclass
 class PointPosition(Term):
     """Global positions (m) of named points on chosen axes equal targets (within
-    +- tolerance_m: e.g. feet held in place through a lift)."""
+    +- tolerance_m: e.g. feet held in place through a lift; `point_tolerance_m` gives
+    named points their own, e.g. the ball points of a foot whose heel may rise)."""
 
     kind = "point_position"
     schema_props = {"targets": {"type": ["object", "string"], "description": "point -> (3,) m, or a set the task names (walking: step_start, lifting: feet)"}, "axes": {"type": "array", "items": {"enum": ["x", "y", "z"]}},
-                    "tolerance_m": {"type": "number", "minimum": 0}}
+                    "tolerance_m": {"type": "number", "minimum": 0},
+                    "point_tolerance_m": {"type": "object", "additionalProperties": {"type": "number", "minimum": 0}}}
     targets: dict = field(default_factory=dict)
     axes: tuple = (0, 1, 2)
     tolerance: float = 0.0
+    point_tolerance: dict = field(default_factory=dict)
 
     per_point_axes: dict = field(default_factory=dict)
 
     @classmethod
     def from_spec(cls, spec, ctx):
         axes = tuple("xyz".index(a) for a in spec.get("axes", ["x", "y", "z"]))
+        unknown = sorted(set(spec.get("point_tolerance_m", {})) - set(spec["targets"]))
+        if unknown:
+            raise ValueError(f"point_tolerance_m names points without a target: {unknown} (targets: {sorted(spec['targets'])})")
         return cls(**_common(spec), targets={k: np.asarray(v, float) for k, v in spec["targets"].items()}, axes=axes,
-                   per_point_axes=dict(spec.get("per_point_axes", {})), tolerance=float(spec.get("tolerance_m", 0.0)))
+                   per_point_axes=dict(spec.get("per_point_axes", {})), tolerance=float(spec.get("tolerance_m", 0.0)),
+                   point_tolerance={k: float(v) for k, v in spec.get("point_tolerance_m", {}).items()})
+
+    def _tolerances(self):
+        """(rows,) m: each row's half-width, in value()'s order."""
+        return np.concatenate([np.full(len(self.per_point_axes.get(n, self.axes)), self.point_tolerance.get(n, self.tolerance))
+                               for n in self.targets])
 
     def value(self, nodes):
         d = nodes[0]
@@ -502,7 +516,10 @@ class PointPosition(Term):
         return ca.vertcat(*rows)
 
     def bounds(self, nodes):
-        return -self.tolerance, self.tolerance, 1.0
+        if not self.point_tolerance:
+            return -self.tolerance, self.tolerance, 1.0
+        tol = self._tolerances()
+        return -tol, tol, 1.0
 
 
 def _in_affine_hull(point, points, tol=1e-6):

@@ -103,7 +103,7 @@ def _check_terms(terms, path, where):
 
 
 # -- names checked at parse time: a name or pattern that matches nothing is an error ----
-NAMED_TIMES = {"wholebody": ("start", "end", "mid_swing"), "lifting": ("start", "end")}
+NAMED_TIMES = {"wholebody": ("start", "end", "mid_swing", "heel_strike"), "lifting": ("start", "end")}
 
 
 def model_for_checks(task):
@@ -218,7 +218,11 @@ def check_task_names(task):
                 if not isinstance(a, str) and not 0.0 <= float(a) <= 1.0:
                     raise InputError(path, af, f"a time in [0, 1] of T or one of {', '.join(named)}", a)
             t = spec["type"]
-            if t == "foot_clearance":
+            if t == "foot_clearance" and spec.get("points") == "trailing_heel":
+                if kind != "wholebody" or at != "heel_strike":
+                    raise InputError(path, f"{tf}.points", "a list of points (trailing_heel names the foot on the ground at a "
+                                     "walking task's at: heel_strike)", spec["points"])
+            elif t == "foot_clearance":
                 for i, p in enumerate(spec.get("points", [])):
                     point(p, f"{tf}.points.{i}")
             elif t == "self_avoidance":

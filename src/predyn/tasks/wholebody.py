@@ -210,6 +210,8 @@ class Gait(TaskKind):
             held = [jacs[p][1] for p, h, _ in phases[0].contact_rows if h]
             keep = independent_rows({(p, c): jacs[p][c] for p in targets for c in (0, 2)}, held)
             spec["per_point_axes"] = {p: [c for (q, c) in keep if q == p] for p in targets}
+        if spec.get("at") == "heel_strike":
+            return out + self._heel_strike_specs(b, spec, phases, steps)
         if spec.get("at") == "mid_swing":
             # the swing of the foot that strikes at u = 1 (the right one)
             spec["at"] = (swing_start(phases[: len(phases) // steps], "r") * steps + 1.0) / 2.0 / steps
@@ -217,6 +219,26 @@ class Gait(TaskKind):
                 # the second step's swing leg: the other side, half a stride later
                 out.append(dict(spec, at=spec["at"] + 0.5, dof=mirror_name(spec["dof"])))
         return out + [spec]
+
+    @staticmethod
+    def _heel_strike_specs(b, spec, phases, steps):
+        """`at: heel_strike`: one spec at the end of each step (u = k / steps), where the
+        other foot strikes; `points: trailing_heel` there names the heel group of the foot
+        still on the ground (the one support of the phase that ends then)."""
+        groups, out = b.task.data["contact_groups"], []
+        for k in range(1, steps + 1):
+            u = k / steps
+            last = [ph for ph in phases if abs(ph.end - u) < 1e-9]
+            one = dict(spec, at=u)
+            if spec.get("points") == "trailing_heel":
+                sides = [sp_.side for ph in last for sp_ in ph.supports]
+                if len(sides) != 1 or f"heel_{sides[0]}" not in groups:
+                    raise InputError(b.path, "terms", "points: trailing_heel at a heel strike that ends a single support (one foot "
+                                     f"on the ground) with a contact group heel_<side>; the phase ending at u = {u:g} has supports",
+                                     sides)
+                one["points"] = list(groups[f"heel_{sides[0]}"])
+            out.append(one)
+        return out
 
     def setup(self, b, layout, nlp, terms, data_dir):
         gait = dict(b.case["gait"])
