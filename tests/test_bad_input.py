@@ -174,6 +174,24 @@ def test_endpoint_time_out_of_range_or_unknown(tmp_path, at):
     assert "a time in [0, 1] of T or one of start, end, mid_swing" in msg and repr(at) in msg
 
 
+def test_trailing_heel_away_from_a_heel_strike(tmp_path):
+    data = _task(WALKING)
+    k, t = _term(data, "foot_clearance")
+    t["points"] = "trailing_heel"
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == f"terms.{k}.points"
+    assert "trailing_heel names the foot on the ground at a walking task's at: heel_strike" in msg
+
+
+def test_point_tolerance_of_a_point_not_on_the_model(tmp_path):
+    data = _task(WALKING)
+    k, t = _term(data, "point_position")
+    t["point_tolerance_m"] = {"ball_medial_r": 0.005}
+    err, msg = _walking_error(tmp_path, data)
+    assert err.field == f"terms.{k}.point_tolerance_m.ball_medial_r"
+    assert "a point of model" in msg and "'ball_medial_r'" in msg
+
+
 def test_unknown_ipopt_option(tmp_path):
     data = _task(WALKING)
     data["ipopt"]["max_itr"] = 10

@@ -311,3 +311,27 @@ def test_zmp_speed_rows_are_the_zmps_difference_quotient(tmp_path):
                 checked += 1
         k0 += grp.n * grp.n_g
     assert groups == [f"zmp_speed_{ph.name}" for ph in setup.phases if ph.end > ph.start] and checked >= 20
+
+
+def test_start_targets_and_trailing_heel_off(step):
+    """The start's foot targets on the written grid, from numpy kinematics
+    (predyn.model.anthropometry.point_positions): the leading heel and the trailing toe
+    where the targets put them (x, z: the step length and width), the trailing ball points
+    within their 5 mm, and the trailing (left) heel at least 1 cm up when the right foot
+    strikes (u = 1: the foot_clearance endpoint `at: heel_strike, points: trailing_heel`)."""
+    from predyn.model.anthropometry import point_positions
+
+    setup, _, ev = step
+    (term,) = [t for t in setup.terms if t.kind == "point_position"]
+    assert term.point_tolerance == {"ball_med_r": 0.005, "ball_lat_r": 0.005}
+    start, end = point_positions(setup.model, ev["q"][:, 0]), point_positions(setup.model, ev["q"][:, -1])
+    for p, target in term.targets.items():
+        d = np.abs(start[p] - np.asarray(target))[[0, 2]]
+        if p.startswith("ball_") and p.endswith("_r"):
+            assert d.max() <= 0.005 + 1e-6, (p, d)
+        elif p in term.per_point_axes and len(term.per_point_axes[p]) == 2:
+            assert d.max() < 1e-6, (p, d)
+    assert {"heel_med_l", "heel_lat_l", "toe_r"} <= set(term.targets)
+    assert min(end["heel_med_l"][1], end["heel_lat_l"][1]) >= 0.01 - 1e-6
+    (heel,) = [t for t in setup.terms if t.kind == "foot_clearance" and t.mode == "endpoint"]
+    assert heel.at == (1.0,) and set(heel.points) == {"heel_med_l", "heel_lat_l"}

@@ -233,9 +233,11 @@ def check_task_names(task):
                 for i, pr in enumerate(spec.get("pairs", [])):
                     for m, p in enumerate(pr):
                         point(p, f"{tf}.pairs.{i}.{m}")
-            elif t == "point_position" and isinstance(spec.get("targets"), dict):
-                for p in spec["targets"]:
+            elif t == "point_position":
+                for p in spec["targets"] if isinstance(spec.get("targets"), dict) else []:
                     point(p, f"{tf}.targets.{p}")
+                for p in spec.get("point_tolerance_m", {}):
+                    point(p, f"{tf}.point_tolerance_m.{p}")
             elif t == "box_clearance":
                 for i, sph in enumerate(spec.get("spheres", [])):
                     for m, p in enumerate(sph.get("points", [])):
