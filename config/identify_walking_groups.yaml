@@ -87,3 +87,21 @@ identify:
     test:
       - {schwartz2008: Free}
     optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 36}
+  # The same seven weights fitted again once the step's stance could rise onto its forefoot
+  # (the start's trailing ball targets within 5 mm and the trailing heel 1 cm up at heel
+  # strike: docs/realism.md, "The list is a flat-footed terminal stance"): the weights above
+  # were fitted to a step whose heel stayed down and whose pelvis listed +-15 deg, which the
+  # obliquity term held against. "default" in its fit table is the task's cost before this fit.
+  #   tools/run.sh results/identify/walking/walking_heel_rise_subject01/weights.parquet --configfile config/identify_walking_groups.yaml
+  - name: walking_heel_rise_subject01
+    description: "walking step with heel rise: effort, hip, knee and trunk efforts, pelvis rotation, obliquity and tilt, fitted to subject01_walk1 (sagittal and frontal determinants), tested on Schwartz 2008 Free"
+    task: config/tasks/walking.yaml
+    case: step
+    terms: [joint_torques, effort_hip, effort_knee, effort_trunk, pelvis_rotation, pelvis_obliquity, pelvis_tilt]
+    default: {joint_torques: 0.118379, effort_hip: 0.348602, effort_knee: 0.439753, effort_trunk: 0.018236, pelvis_rotation: 0.047214, pelvis_obliquity: 0.021438, pelvis_tilt: 0.006378}
+    start: {joint_torques: 0.118379, effort_hip: 0.348602, effort_knee: 0.439753, effort_trunk: 0.018236, pelvis_rotation: 0.047214, pelvis_obliquity: 0.021438, pelvis_tilt: 0.006378}
+    train:
+      - {trial: subject01_walk1}
+    test:
+      - {schwartz2008: Free}
+    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 36}
