@@ -1,6 +1,6 @@
 """Cost of cost-weight identification (issue 17 sec. 3; predyn.identify): the two-link
 oracle of the default config by default; with --wholebody also the whole-body
-identifications of config/identify_walking.yaml and config/identify_lifting.yaml (they read
+identifications of config/identify_walking.yaml, identify_walking_groups.yaml and identify_lifting.yaml (they read
 the mocap stage's processed trials, results/mocap/<trial>/, and the shared data: run the
 mocap stage first; each takes tens of minutes on 2 cores).
 
@@ -28,7 +28,7 @@ from predyn.identify import spec, stage
 from predyn.io import write_table
 
 ROOT = Path(__file__).resolve().parents[1]
-WHOLEBODY_CONFIGS = ("config/identify_walking.yaml", "config/identify_lifting.yaml")
+WHOLEBODY_CONFIGS = ("config/identify_walking.yaml", "config/identify_walking_groups.yaml", "config/identify_lifting.yaml")
 UNITS = {"task": "", "name": "", "engine": "", "n_weights": "", "n_inner_solves": "", "n_evaluations": "", "build_s": "s",
          "wall_s": "s", "loss_default": "deg", "loss_identified": "deg", "test_error_default": "deg",
          "test_error_identified": "deg", "weights": "JSON {term: weight}", "inner_solve_median_s": "s", "inner_solve_max_s": "s"}

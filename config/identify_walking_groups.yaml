@@ -92,11 +92,17 @@ identify:
   # strike: docs/realism.md, "The list is a flat-footed terminal stance"): the weights above
   # were fitted to a step whose heel stayed down and whose pelvis listed +-15 deg, which the
   # obliquity term held against. "default" in its fit table is the task's cost before this fit.
+  # Each inner solve starts from the task's feasible point (inner_start: guess), the path of
+  # the task's own prediction: warm started along the simplex's path (the default) this fit
+  # reached train loss 6.9 deg with a hip effort weight of 0.003, but the step predicted
+  # from its guess with those weights ended elsewhere (hip extension moment 2.6 N m/kg,
+  # Schwartz 0.73; docs/realism.md, "Heel rise adopted, and the weights fitted again").
   #   tools/run.sh results/identify/walking/walking_heel_rise_subject01/weights.parquet --configfile config/identify_walking_groups.yaml
   - name: walking_heel_rise_subject01
     description: "walking step with heel rise: effort, hip, knee and trunk efforts, pelvis rotation, obliquity and tilt, fitted to subject01_walk1 (sagittal and frontal determinants), tested on Schwartz 2008 Free"
     task: config/tasks/walking.yaml
     case: step
+    inner_start: guess
     terms: [joint_torques, effort_hip, effort_knee, effort_trunk, pelvis_rotation, pelvis_obliquity, pelvis_tilt]
     default: {joint_torques: 0.118379, effort_hip: 0.348602, effort_knee: 0.439753, effort_trunk: 0.018236, pelvis_rotation: 0.047214, pelvis_obliquity: 0.021438, pelvis_tilt: 0.006378}
     start: {joint_torques: 0.118379, effort_hip: 0.348602, effort_knee: 0.439753, effort_trunk: 0.018236, pelvis_rotation: 0.047214, pelvis_obliquity: 0.021438, pelvis_tilt: 0.006378}

@@ -506,3 +506,29 @@ def test_hand_distance_roll_row_against_numpy_kinematics(setup):
     roll = [np.rad2deg(np.arcsin(abs((p_[setup.box.hand_r] - p_[setup.box.hand_l])[1]) / np.linalg.norm(p_[setup.box.hand_r] - p_[setup.box.hand_l])))
             for p_ in pos]
     assert summary_measures(setup, ev)["max_box_roll_deg"] == pytest.approx(max(roll), abs=1e-9)
+
+
+@pytest.mark.slow
+def test_an_identification_started_from_the_guess_predicts_what_the_case_does(solved):
+    """`inner_start: guess`: every inner solve starts from the task's feasible point (solved
+    once), so a weight vector's prediction is the one a case with those weights makes (the
+    oracle: solve_stages from the initial guess, the path of rule predict), whatever weights
+    were evaluated before it; here after another weight vector, to 1e-8 deg."""
+    from predyn.identify.wholebody import WholeBodyPredictor
+    from predyn.tasks.wholebody_run import evaluate_grid, solve_stages
+
+    setup, stages, _ = solved
+    pred = WholeBodyPredictor(TASK, "box_9kg", ["effort", "stability"], root=ROOT, inner_start="guess")
+    first, second = {"effort": 0.3, "stability": 0.7}, {"effort": 0.15, "stability": 0.85}
+    pred.predict(first)
+    curves, info = pred.predict(second)
+    assert info["success"]
+    cold = dict(solve_stages(setup, {f"cost_weight:{k}": v for k, v in second.items()}))["optimal"]
+    assert cold["success"]
+    expect = pred.curves(evaluate_grid(setup, cold["x"], cold["p"], 101))
+    assert curves.keys() == expect.keys() and len(curves) == 6
+    for d in curves:
+        np.testing.assert_allclose(curves[d], expect[d], atol=1e-8, err_msg=d)
+    # the weights moved the answer: not the default optimum's curves
+    default = pred.curves(evaluate_grid(setup, stages["optimal"]["x"], stages["optimal"]["p"], 101))
+    assert max(np.abs(curves[d] - default[d]).max() for d in curves) > 0.1

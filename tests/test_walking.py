@@ -82,9 +82,12 @@ def test_ground_reaction_shape_and_momentum(step):
     fl = g[g.foot == "l"]["fy"].to_numpy()
     fr = g[g.foot == "r"]["fy"].to_numpy()
     stride = np.concatenate([fl, fr[1:]]) / bw
-    # the left stance: from heel strike to the first point where the foot is unloaded
-    off = int(np.argmax(stride < 0.02))
-    stance = stride[:off]
+    # the left stance: from the heel strike's first loaded point (the split can leave the
+    # striking heel unloaded at u = 0) to the first point after it where the foot is unloaded
+    on = int(np.argmax(stride >= 0.02))
+    off = on + int(np.argmax(stride[on:] < 0.02))
+    assert on <= 2, stride[:5].round(3)
+    stance = stride[on:off]
     from scipy.signal import find_peaks
 
     peaks, _ = find_peaks(stance)
@@ -92,7 +95,7 @@ def test_ground_reaction_shape_and_momentum(step):
     assert len(high) >= 2, stance.round(2)
     assert stance[high[0] : high[-1] + 1].min() < 1.0, stance.round(2)
     # the stance lasts about 60 % of the stride (double supports of 20 % of a step each)
-    assert 0.5 < off / len(stride) < 0.7
+    assert 0.5 < (off - on) / len(stride) < 0.7
 
 
 def test_zmp_inside_support_polygon_at_the_constraint_points(step):

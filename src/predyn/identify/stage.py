@@ -38,7 +38,8 @@ def make_predictor(entry, root=".", data_dir=None, progress=None):
         return SmallEnginePredictor(Path(root) / entry["task"], entry["case"], entry["terms"], root=root, n_points=n,
                                     progress=progress)
     return WholeBodyPredictor(Path(root) / entry["task"], entry["case"], entry["terms"], entry.get("add_terms", ()), root=root,
-                              drop_terms=entry.get("drop_terms", ()), data_dir=data_dir, n_points=n, progress=progress, side=entry.get("side", "mean"))
+                              drop_terms=entry.get("drop_terms", ()), data_dir=data_dir, n_points=n, progress=progress, side=entry.get("side", "mean"),
+                              inner_start=entry.get("inner_start", "previous"))
 
 
 def _weights(entry, field, names, fallback):

@@ -10,7 +10,12 @@ eq. 8.19), computed once so that the weights mean the same in every evaluation, 
 its fixed `cost_scale` where the task file gives one (then the weights mean what the
 task's do). Each solve (predyn.tasks.wholebody_run.solve_stages) is warm started from the
 previous solution and its multipliers: a warm start that meets every constraint skips the
-feasibility stage and its optimal stage starts from the primal-dual point.
+feasibility stage and its optimal stage starts from the primal-dual point. With
+`inner_start: guess` every optimal stage starts instead from the feasible point of the
+task's initial guess (solved once: the feasibility stage does not depend on the weights),
+the path the task's own prediction takes, so that the weights found give the same
+prediction in a case that uses them (the warm-started chain can end in other local optima:
+docs/realism.md, "Heel rise adopted, and the weights fitted again").
 
 Curves (deg) on 0..100 %: walking, the left side's stride of
 predyn.validate.walking.stride_curves (the step and its mirror; time-normalised);
@@ -39,8 +44,12 @@ def task_kind(task_file):
 
 class WholeBodyPredictor:
     def __init__(self, task_file, case, terms, add_terms=(), root=".", data_dir=None, n_points=101, progress=None,
-                 side="mean", rest_tol_m=0.002, drop_terms=()):
+                 side="mean", rest_tol_m=0.002, drop_terms=(), inner_start="previous"):
         from predyn.errors import InputError
+
+        if inner_start not in ("previous", "guess"):
+            raise InputError(task_file, "inner_start", "previous or guess", inner_start)
+        self.inner_start = inner_start
 
         self.progress = progress or (lambda m: None)
         self.engine = task_kind(task_file)
@@ -105,7 +114,7 @@ class WholeBodyPredictor:
                 raise RuntimeError(f"{self.task_obj.path} case {s.name}: the feasibility stage failed ({feas['status']})")
             named = named_trajectory(s, feas["x"])
             self._scales = cost_scales(s, map_named(s, named), params)
-            self._last = named
+            self._last = self._feasible = named
             fixed = {t.name: t.cost_scale for t in s.terms if t.mode == "cost" and t.cost_scale is not None}
             self.progress("normalisation at the feasible solution: " + ", ".join(f"{k} {v:.10g}" for k, v in self._scales.items())
                           + ("; fixed in the task file: " + ", ".join(f"{k} {v:.10g}" for k, v in fixed.items()) if fixed else ""))
@@ -117,7 +126,8 @@ class WholeBodyPredictor:
 
         params = dict(params or {})
         p = {**params, **self._normalisation(params), **{f"cost_weight:{n}": float(weights[n]) for n in self.names}}
-        out = dict(solve_stages(self.setup, p, progress=None, start=self._last))
+        start = self._feasible if self.inner_start == "guess" else self._last
+        out = dict(solve_stages(self.setup, p, progress=None, start=start))
         # the feasibility stage when it ran, and an optimal stage solved again without the
         # start's multipliers (wholebody_run.solve_stages)
         self.n_solves += 1 + int(out["feasible"]["iterations"] > 0) + int(out["optimal"].get("warm_start", "").startswith("primal ("))

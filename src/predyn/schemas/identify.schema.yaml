@@ -33,6 +33,14 @@ items:
       description: "whole body: names of the case's cost terms left out of the prediction (a fit over the task's other terms)"
       type: array
       items: {type: string}
+    inner_start:
+      description: >-
+        whole body: where each inner solve starts. previous (default): the last solution and
+        its multipliers (fast; the optimum reached can depend on the path of weights);
+        guess: the task's feasible point from its initial guess, as the task's own
+        prediction starts, so a weight vector's loss is that of the prediction a case with
+        those weights makes
+      enum: [previous, guess]
     start: {$ref: "#/$defs/weights", description: "the outer loop's start (default: the default weights)"}
     default: {$ref: "#/$defs/weights", description: "the task's default weights the fit is compared with (default: the file's)"}
     train: {type: array, minItems: 1, items: {$ref: "#/$defs/reference"}}
