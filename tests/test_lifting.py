@@ -532,3 +532,25 @@ def test_an_identification_started_from_the_guess_predicts_what_the_case_does(so
     # the weights moved the answer: not the default optimum's curves
     default = pred.curves(evaluate_grid(setup, stages["optimal"]["x"], stages["optimal"]["p"], 101))
     assert max(np.abs(curves[d] - default[d]).max() for d in curves) > 0.1
+
+
+@pytest.mark.slow
+def test_optimal_starts_keep_the_lowest_objective(solved):
+    """`optimal_starts: {n: 3}`: the first start is the one-start answer (same J); the kept
+    answer has the least objective among the starts that succeeded, its iterations the sum
+    of all of them; the summary records the starts."""
+    from predyn.tasks.wholebody_run import solve_stages, summary_rows
+
+    setup, stages, _ = solved
+    multi = build_lifting_case(load_lifting_task(TASK), "box_9kg", root=ROOT, overrides={"optimal_starts": {"n": 3, "sd": 0.02}})
+    st = dict(solve_stages(multi))
+    opt = st["optimal"]
+    objs = np.array(opt["start_objectives"])
+    assert opt["optimal_starts"] == 3 and objs.shape == (3,)
+    # the feasible stage is the same problem: the first start reproduces the one-start solve
+    assert objs[0] == pytest.approx(stages["optimal"]["f"], rel=1e-9)
+    assert opt["success"] and opt["f"] == pytest.approx(np.nanmin(objs), rel=1e-12)
+    assert opt["chosen_start"] == int(np.nanargmin(objs))
+    assert opt["iterations"] >= stages["optimal"]["iterations"]
+    row = summary_rows(multi, list(st.items()), {})[1]
+    assert row["optimal_starts"] == 3 and row["chosen_start"] == opt["chosen_start"] and len(row["start_objectives"].split()) == 3

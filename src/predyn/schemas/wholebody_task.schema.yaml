@@ -10,6 +10,18 @@ type: object
 required: [task, kind, model, contact_groups, gait, transcription, terms, cases]
 additionalProperties: false
 $defs:
+  optimal_starts:
+    description: >-
+      the optimal stage from n starts (the feasible point, then copies moved by N(0, sd) rad
+      or m, seeds seed + 1, ...), the lowest objective kept: local optima chosen by rounding
+      (docs/realism.md); warm-started solves (studies' continuations, identification) use one
+    type: object
+    additionalProperties: false
+    required: [n]
+    properties:
+      n: {type: integer, minimum: 1}
+      sd: {type: number, exclusiveMinimum: 0}
+      seed: {type: integer, minimum: 0}
   passive_moments:
     description: "passive joint moments in the dynamics (predyn.dynamics.passive): the effort and torque limits then see the active torques; null: none"
     oneOf:
@@ -146,6 +158,7 @@ properties:
   ipopt: {type: object, description: "IPOPT options of both stages (without the ipopt. prefix)"}
   ipopt_feasible: {type: object}
   ipopt_optimal: {type: object}
+  optimal_starts: {$ref: "#/$defs/optimal_starts"}
   output:
     type: object
     additionalProperties: false
@@ -172,6 +185,7 @@ properties:
         ipopt: {type: object}
         ipopt_feasible: {type: object}
         ipopt_optimal: {type: object}
+        optimal_starts: {$ref: "#/$defs/optimal_starts"}
         dynamics: {enum: [spatial, lagrangian]}
         frozen_as_bounds: {type: boolean}
         passive_moments: {$ref: "#/$defs/passive_moments"}

@@ -29,7 +29,7 @@ from predyn.tasks.body_task import load_task_cases
 from predyn.tasks.phases import make_phase, support
 
 CASE_KEYS = ("freeze", "body", "box", "feet", "duration_s", "transcription", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal",
-             "normalise_objectives", "weights", "term_options", "weights_from", "passive_moments")
+             "normalise_objectives", "weights", "term_options", "weights_from", "passive_moments", "optimal_starts")
 
 
 def load_lifting_task(path):

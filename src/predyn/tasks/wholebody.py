@@ -29,7 +29,7 @@ LB_TO_KG = 0.45359237
 
 
 WALKING_CASE_KEYS = ("gait", "transcription", "loads", "terms", "initial", "ipopt", "ipopt_feasible", "ipopt_optimal", "dynamics",
-                     "frozen_as_bounds", "body", "passive_moments", "weights_from", "normalise_objectives", "weights", "term_options")
+                     "frozen_as_bounds", "body", "passive_moments", "weights_from", "normalise_objectives", "weights", "term_options", "optimal_starts")
 
 
 def load_wholebody_task(path):

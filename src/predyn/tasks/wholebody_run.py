@@ -98,6 +98,9 @@ def solve_stages(setup, params=None, progress=None, start=None):
     options = {**stage_options(setup, "optimal"), **(WARM_START_IPOPT if lam is not None else {})}
     opt = nlp.solve(x1, p_opt, "optimal", options, scale=scale, lam=lam)
     opt["warm_start"] = "primal-dual" if lam is not None else ("primal" if start is not None else "none")
+    starts = dict(setup.case.get("optimal_starts") or {})
+    if start is None and int(starts.get("n", 1)) > 1:
+        opt = _best_of_starts(setup, opt, x1, p_opt, options, scale, starts, progress)
     if lam is not None and not opt["success"]:
         # the start's multipliers can mislead after a large change of the weights (an
         # identification's simplex step: 800 iterations measured where the primal start
@@ -112,6 +115,33 @@ def solve_stages(setup, params=None, progress=None, start=None):
     opt["objective"] = float(nlp.fg(opt["x"], p_one)[0])
     opt["p"] = p_opt
     out.append(("optimal", opt))
+    return out
+
+
+def _best_of_starts(setup, first, x1, p_opt, options, scale, starts, progress):
+    """The optimal stage from n starts, the lowest objective among those that succeed: the
+    feasible point, then n - 1 copies of it with every variable moved by N(0, sd) (rad, m;
+    seeds seed + 1, ...; clipped to the bounds). A whole-body step's optimal stage ends in
+    one of several local optima, chosen by its path (a weight changed by 1e-14 of itself
+    moved the walking step's hip flexion by 26 deg: docs/realism.md, "Heel rise adopted");
+    the best of a few starts is an answer less at the mercy of rounding. Records
+    `optimal_starts` (n), `start_objectives` (each start's J, NaN where it failed) and
+    `chosen_start` (0: the feasible point itself); iterations and solve time are summed."""
+    nlp = setup.nlp
+    n, sd, seed = int(starts["n"]), float(starts.get("sd", 1e-3)), int(starts.get("seed", 0))
+    runs = [first]
+    for k in range(1, n):
+        rng = np.random.default_rng(seed + k)
+        x = np.clip(x1 + sd * rng.standard_normal(x1.shape), nlp.lbx, nlp.ubx)
+        runs.append(nlp.solve(x, p_opt, "optimal", options, scale=scale))
+        progress(f"[optimal] start {k + 1} of {n}: {runs[-1]['status']} after {runs[-1]['iterations']} iterations, "
+                 f"J {runs[-1]['f']:.6g} (first start {first['f']:.6g})")
+    objs = [float(r["f"]) if r["success"] else float("nan") for r in runs]
+    ok = [k for k in range(n) if runs[k]["success"]]
+    best = min(ok, key=lambda k: objs[k]) if ok else 0
+    out = dict(runs[best])
+    out.update(optimal_starts=n, start_objectives=objs, chosen_start=best, warm_start=first["warm_start"],
+               iterations=int(sum(r["iterations"] for r in runs)), solve_s=float(sum(r["solve_s"] for r in runs)))
     return out
 
 
@@ -311,6 +341,10 @@ def summary_rows(setup, stages, ev_by_stage):
             "max_virtual_residual_rel": float(np.max(np.abs(ev["tau"][setup.body.virtual])) / (bw * _leg_length(setup)))
             if ok and ev is not None else float("nan"),
             "objective_terms": "constant" if stage == "feasible" else "+".join(f"{t.weight:g}*{t.name}" for t in setup.terms if t.mode == "cost"),
+            # the optimal stage's starts (optimal_starts): how many, the objective of each
+            # (scaled, as IPOPT saw it; NaN: failed) and the one kept (0: the feasible point)
+            "optimal_starts": int(r.get("optimal_starts", 1)), "chosen_start": int(r.get("chosen_start", 0)),
+            "start_objectives": " ".join(f"{v:.8g}" for v in r.get("start_objectives", [])),
             **(setup.summary_measures(ev) if ok and ev is not None else {}),
         })
         # a failed stage has no grid checks: the columns stay, empty
