@@ -548,8 +548,8 @@ def test_optimal_starts_keep_the_lowest_objective(solved):
     objs = np.array(opt["start_objectives"])
     assert opt["optimal_starts"] == 3 and objs.shape == (3,)
     # the feasible stage is the same problem: the first start reproduces the one-start solve
-    assert objs[0] == pytest.approx(stages["optimal"]["f"], rel=1e-9)
-    assert opt["success"] and opt["f"] == pytest.approx(np.nanmin(objs), rel=1e-12)
+    assert objs[0] == pytest.approx(stages["optimal"]["objective"], rel=1e-9)
+    assert opt["success"] and opt["objective"] == pytest.approx(np.nanmin(objs), rel=1e-9)
     assert opt["chosen_start"] == int(np.nanargmin(objs))
     assert opt["iterations"] >= stages["optimal"]["iterations"]
     row = summary_rows(multi, list(st.items()), {})[1]

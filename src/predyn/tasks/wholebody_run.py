@@ -100,7 +100,7 @@ def solve_stages(setup, params=None, progress=None, start=None):
     opt["warm_start"] = "primal-dual" if lam is not None else ("primal" if start is not None else "none")
     starts = dict(setup.case.get("optimal_starts") or {})
     if start is None and int(starts.get("n", 1)) > 1:
-        opt = _best_of_starts(setup, opt, x1, p_opt, options, scale, starts, progress)
+        opt = _best_of_starts(setup, opt, x1, p_opt, options, scale, starts, max(abs(j0), 1e-9), progress)
     if lam is not None and not opt["success"]:
         # the start's multipliers can mislead after a large change of the weights (an
         # identification's simplex step: 800 iterations measured where the primal start
@@ -118,14 +118,15 @@ def solve_stages(setup, params=None, progress=None, start=None):
     return out
 
 
-def _best_of_starts(setup, first, x1, p_opt, options, scale, starts, progress):
+def _best_of_starts(setup, first, x1, p_opt, options, scale, starts, j_scale, progress):
     """The optimal stage from n starts, the lowest objective among those that succeed: the
     feasible point, then n - 1 copies of it with every variable moved by N(0, sd) (rad, m;
     seeds seed + 1, ...; clipped to the bounds). A whole-body step's optimal stage ends in
     one of several local optima, chosen by its path (a weight changed by 1e-14 of itself
     moved the walking step's hip flexion by 26 deg: docs/realism.md, "Heel rise adopted");
     the best of a few starts is an answer less at the mercy of rounding. Records
-    `optimal_starts` (n), `start_objectives` (each start's J, NaN where it failed) and
+    `optimal_starts` (n), `start_objectives` (each start's J, unscaled: IPOPT's objective
+    times j_scale, the stage's objective_scale; NaN where it failed) and
     `chosen_start` (0: the feasible point itself); iterations and solve time are summed."""
     nlp = setup.nlp
     n, sd, seed = int(starts["n"]), float(starts.get("sd", 1e-3)), int(starts.get("seed", 0))
@@ -135,8 +136,8 @@ def _best_of_starts(setup, first, x1, p_opt, options, scale, starts, progress):
         x = np.clip(x1 + sd * rng.standard_normal(x1.shape), nlp.lbx, nlp.ubx)
         runs.append(nlp.solve(x, p_opt, "optimal", options, scale=scale))
         progress(f"[optimal] start {k + 1} of {n}: {runs[-1]['status']} after {runs[-1]['iterations']} iterations, "
-                 f"J {runs[-1]['f']:.6g} (first start {first['f']:.6g})")
-    objs = [float(r["f"]) if r["success"] else float("nan") for r in runs]
+                 f"J {runs[-1]['f'] * j_scale:.6g} (first start {first['f'] * j_scale:.6g})")
+    objs = [float(r["f"]) * j_scale if r["success"] else float("nan") for r in runs]
     ok = [k for k in range(n) if runs[k]["success"]]
     best = min(ok, key=lambda k: objs[k]) if ok else 0
     out = dict(runs[best])
@@ -342,7 +343,7 @@ def summary_rows(setup, stages, ev_by_stage):
             if ok and ev is not None else float("nan"),
             "objective_terms": "constant" if stage == "feasible" else "+".join(f"{t.weight:g}*{t.name}" for t in setup.terms if t.mode == "cost"),
             # the optimal stage's starts (optimal_starts): how many, the objective of each
-            # (scaled, as IPOPT saw it; NaN: failed) and the one kept (0: the feasible point)
+            # (NaN: failed) and the one kept (0: the feasible point)
             "optimal_starts": int(r.get("optimal_starts", 1)), "chosen_start": int(r.get("chosen_start", 0)),
             "start_objectives": " ".join(f"{v:.8g}" for v in r.get("start_objectives", [])),
             **(setup.summary_measures(ev) if ok and ev is not None else {}),
