@@ -21,8 +21,7 @@ PROFILE_COLUMNS = ("time", "dof", "q", "qd", "qdd", "tau", "dof_type")
 
 # units of summary.parquet's open columns that every engine writes (the engine adds the
 # objective's: that of its objective terms, and those of its own columns)
-SUMMARY_UNITS = {"max_violation": "constraint units", "objective_terms": "", "optimal_starts": "", "chosen_start": "",
-                 "start_objectives": "objective units"}
+SUMMARY_UNITS = {"max_violation": "constraint units", "objective_terms": ""}
 
 
 def profiles_table(model, times, q, qd, qdd, tau):

@@ -395,7 +395,8 @@ def write_case(setup, stages, out, metadata, progress=None):
     evs = {s: (ev if s == use else evaluate_grid(setup, r["x"], r["p"], n_points)) for s, r in stages if r["success"]}
     rows = summary_rows(setup, stages, evs)
     meta = dict(metadata, solution_stage=use if sol["success"] else f"{use} (failed; the iterate, for diagnosis)")
-    units = {**setup.summary_units, **SUMMARY_UNITS, "objective": "", "worst_constraint": "", "peak_tau_Nm": "N m",
+    units = {**setup.summary_units, **SUMMARY_UNITS, "optimal_starts": "", "chosen_start": "", "start_objectives": "objective units",
+             "objective": "", "worst_constraint": "", "peak_tau_Nm": "N m",
              "body_mass_kg": "kg", "n_active_dofs": "", "max_virtual_residual_rel": ""}
     g = grf_table(ev)
     # each foot's centre of pressure lies on the ground (or tread) under it
