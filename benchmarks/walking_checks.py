@@ -25,12 +25,13 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
 from bench_table import report  # noqa: E402
+from predyn.tasks.wholebody import load_wholebody_task  # noqa: E402
 from predyn.validate.walking import schwartz_bands, stride_curves  # noqa: E402
 
 G = 9.8062
 
 
-def grf_peaks(pct, fy):
+def grf_peaks(fy):
     """(first peak, valley, second peak) of a stance's vertical GRF (BW): the largest values
     before and after mid-stance and the least between them."""
     on = np.flatnonzero(fy > 0.05)
@@ -48,7 +49,7 @@ def schwartz_peak_band(bands, quantity):
     return float(r["mean"].iloc[k]), float(r["sd"].iloc[k])
 
 
-def case_row(root, case, bands):
+def case_row(root, case, bands, task):
     d = Path(root) / "predict" / "walking" / case
     s = pd.read_parquet(d / "summary.parquet").iloc[-1]
     prof, grf = pd.read_parquet(d / "profiles.parquet"), pd.read_parquet(d / "grf.parquet")
@@ -56,9 +57,10 @@ def case_row(root, case, bands):
     t = np.sort(grf["time"].unique())
     fy = grf.groupby("time")["fy"].sum().reindex(t).to_numpy()
     impulse = np.trapezoid(fy, t) / (mass * G * (t[-1] - t[0]))
-    curves = stride_curves(prof, grf, None, mass, mirror=int(s.get("steps", 1) or 1) == 1 and case != "stride")
+    # a step is mirrored into its stride; a stride's tables cover it already
+    curves = stride_curves(prof, grf, None, mass, mirror=int(task.case(case)["gait"].get("steps", 1)) == 1)
     v = curves[curves["quantity"] == "grf_vertical_l"].sort_values("pct")
-    p1, valley, p2 = grf_peaks(v["pct"].to_numpy(), v["value"].to_numpy())
+    p1, valley, p2 = grf_peaks(v["value"].to_numpy())
     out = {}
     for q, key in (("hip_extension_moment_l", "hip_ext"), ("knee_extension_moment_l", "knee_ext")):
         mean, sd = schwartz_peak_band(bands, q)
@@ -79,7 +81,8 @@ def main():
     ap.add_argument("--out", default=str(REPO / "results" / "benchmarks" / "walking_checks.parquet"))
     args = ap.parse_args()
     bands = schwartz_bands(Path(args.data_dir) / "normative" / "schwartz2008")
-    rows = [case_row(args.root, c, bands) for c in args.cases.split(",")]
+    task = load_wholebody_task(REPO / "config" / "tasks" / "walking.yaml")
+    rows = [case_row(args.root, c, bands, task) for c in args.cases.split(",")]
     report(pd.DataFrame(rows), args.out)
 
 
