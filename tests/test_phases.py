@@ -14,7 +14,7 @@ from predyn.model import load_model
 from predyn.predict.evaluation import Body, NodeData, Parameters, Phase
 from predyn.predict.gait_terms import Flight
 from predyn.schemas import read_yaml
-from predyn.tasks.phases import build_phases, end_instant, phase_table, swing_start
+from predyn.tasks.phases import build_phases, duration_bounds, end_instant, phase_table, swing_start
 
 from conftest import REPO
 
@@ -71,6 +71,25 @@ def test_a_flight_marked_zmp_is_refused():
     with pytest.raises(InputError) as e:
         phase_table(gait, {"a_l": ["p"]}, "task.yaml")
     assert e.value.field == "gait.phases.1.balance"
+
+
+def test_free_durations_place_the_phase_at_their_initial_and_bound_it():
+    groups = {"a_l": ["p"]}
+    gait = {"phases": [{"name": "stance", "duration": {"initial": 0.7, "min": 0.5, "max": 0.8}, "contacts": ["a_l"]},
+                       {"name": "flight", "duration": 0.3, "contacts": []}]}
+    table = phase_table(gait, groups, "task.yaml")
+    assert [(ph["start"], ph["end"], ph["free"]) for ph in table] == [(0.0, 0.7, (0.5, 0.8)), (0.7, 1.0, None)]
+    np.testing.assert_allclose(duration_bounds(gait, groups, "task.yaml"), [(0.5, 0.8), (0.3, 0.3)], atol=1e-12)
+    # a stride: both steps' phases, as fractions of the stride's T
+    np.testing.assert_allclose(duration_bounds({**gait, "steps": 2}, groups, "task.yaml"),
+                               [(0.25, 0.4), (0.15, 0.15), (0.25, 0.4), (0.15, 0.15)], atol=1e-12)
+    fixed = {"phases": [{**gait["phases"][0], "duration": 0.7}, gait["phases"][1]]}
+    assert duration_bounds(fixed, groups, "task.yaml") is None
+    for bad in ({"initial": 0.7, "min": 0.75, "max": 0.8}, {"initial": 0.7, "max": 0.8}, {"initial": 0.7, "min": 0.5, "max": 1.5}):
+        with pytest.raises(InputError) as e:
+            phase_table({"phases": [{**gait["phases"][0], "duration": bad}, gait["phases"][1]]}, groups, "task.yaml")
+        assert e.value.field == "gait.phases.0.duration"
+        assert "min <= initial <= max" in str(e.value)
 
 
 def test_flight_rows_are_newtons_law_for_the_centre_of_mass(wholebody):

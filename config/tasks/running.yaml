@@ -123,3 +123,12 @@ cases:
         - {name: fore_foot, duration: 0.3, contacts: [ball_l, toe_l]}
         - {name: flight, duration: 0.4, contacts: []}
     initial: {ramp: {pelvis_tx: [-0.25, 1.08]}}
+  # the same step with the stance's and flight's durations free (fractions of the step
+  # within 0.1..0.6 each, the step's T = L / V kept): the optimiser chooses the contact
+  # time (predyn.predict.time_warp); the fixed split above is a guess from Munro et al.
+  - name: 3_m_s_free_phases
+    gait:
+      phases:
+        - {name: foot_flat, duration: {initial: 0.36, min: 0.1, max: 0.6}, contacts: [foot_l]}
+        - {name: fore_foot, duration: {initial: 0.36, min: 0.1, max: 0.6}, contacts: [ball_l, toe_l]}
+        - {name: flight, duration: {initial: 0.28, min: 0.1, max: 0.6}, contacts: []}

@@ -69,8 +69,11 @@ class NodeGroup:
     # a callable building the Function (y, p) -> (z, dz/dy) of inner in closed form, or None
     inner_jac: object = None
     # weights are quadrature weights in u and the cost an integral over [0, T]: the engine
-    # multiplies it by T (a number, or the variable T of a free-time Layout)
+    # multiplies it by T (a number, or the variable T of a free-time Layout; s(u) of a warp)
     time_weighted: bool = False
+    # the function reads the engine's y as it is (with a warp: t, s, ds/du per time at its
+    # end; the phase-duration rows), not the terms' form
+    engine_inputs: bool = False
 
     def __post_init__(self):
         if not self.labels:
@@ -93,7 +96,10 @@ class Layout:
     support's reaction split); T fixed (s) or, with free_time, the auxiliary "T" (s;
     `duration` is then its nominal value); `breakpoints`: the spline's inner knots (None:
     uniform). A node's y: q, qd, qdd per time, the auxiliaries, then the extra channels'
-    values per time (never scaled by a free T)."""
+    values per time (never scaled by a free T). `warp` (a predict.time_warp.TimeWarp):
+    free phase durations, one rate per phase after everything else in x (named "rates";
+    `duration` is then the nominal T); a node's y then ends with t, s, ds/du per time and
+    its derivatives are those in u (time_inputs makes them physical)."""
 
     dof_names: tuple
     n_control: int
@@ -102,10 +108,13 @@ class Layout:
     breakpoints: tuple | None = None
     free_time: bool = False
     extra_channels: int = 0
+    warp: object = None
 
     def __post_init__(self):
         if self.free_time and "T" not in self.aux_names:
             raise ValueError("a free-time Layout needs the auxiliary variable 'T' in aux_names")
+        if self.free_time and self.warp is not None:
+            raise ValueError("a Layout has a free T or free phase durations (warp), not both")
 
     def t_index(self):
         """Index of T in x (free time only)."""
@@ -120,11 +129,29 @@ class Layout:
         return ClampedBSpline(self.n_control, self.breakpoints)
 
     @property
-    def n_x(self):
+    def n_rates(self):
+        return 0 if self.warp is None else self.warp.n
+
+    @property
+    def rates_offset(self):
+        """Index in x of the first phase rate (warp only)."""
         return (self.n_active + self.extra_channels) * self.n_control + len(self.aux_names)
 
-    def n_y(self, m):
+    @property
+    def n_x(self):
+        return self.rates_offset + self.n_rates
+
+    def n_y_terms(self, m):
+        """Size of a node's y as the terms read it (q, qd, qdd per time, aux, extra)."""
         return (3 * self.n_active + self.extra_channels) * m + len(self.aux_names)
+
+    def n_y(self, m):
+        """Size of a node's y in the engine (with a warp: t, s, ds/du per time after it)."""
+        return self.n_y_terms(m) + (3 * m if self.warp is not None else 0)
+
+    def nominal_rates(self):
+        """Equal rates T (s per unit u): the fixed-duration clock."""
+        return np.full(self.n_rates, float(self.duration))
 
     def extra_offset(self, m):
         """Index in a node's y (of m times) of the first extra channel's value."""
@@ -141,7 +168,7 @@ class Layout:
         times = np.atleast_2d(np.asarray(times, float))
         N, m = times.shape
         na, M, naux = self.n_active, self.n_control, len(self.aux_names)
-        T = 1.0 if self.free_time else self.duration
+        T = 1.0 if (self.free_time or self.warp is not None) else self.duration
         n_y = self.n_y(m)
         rows, cols, vals = [], [], []
         eye = np.arange(na)
@@ -169,6 +196,16 @@ class Layout:
             rows.append(((k * n_y + 3 * na * m + naux + j * ne)[:, None] + ch).ravel())
             cols.append(((na * M + naux + c * ne)[:, None] + ch).ravel())
             vals.append(np.repeat(B[r, c], ne))
+        if self.warp is not None:
+            # t, s, ds/du per time: linear in the rates
+            base, P = self.n_y_terms(m), self.warp.n
+            for d, w in enumerate((-1, 0, 1)):
+                B = self.warp.basis(times.ravel(), w)  # (N m, P)
+                r, c = np.nonzero(np.abs(B) > 1e-15)
+                k, j = np.divmod(r, m)
+                rows.append(k * n_y + base + 3 * j + d)
+                cols.append(self.rates_offset + c)
+                vals.append(B[r, c])
         shape = (N * n_y, self.n_x)
         return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=shape)
 
@@ -182,14 +219,41 @@ class Layout:
         if self.extra_channels:
             k, ne = na * M + len(self.aux_names), self.extra_channels
             out["E"] = x[k : k + ne * M].reshape((ne, M), order="F")
+        if self.warp is not None:
+            out["rates"] = x[self.rates_offset :].copy()
         return out
 
     def pack(self, named):
+        """Flat x of a named trajectory; without "rates" a warped layout starts from the
+        nominal (fixed-duration) clock."""
         parts = [np.asarray(named["P"], float).reshape(-1, order="F")]
         parts += [np.atleast_1d(float(named[n])) for n in self.aux_names]
         if self.extra_channels:
             parts.append(np.asarray(named["E"], float).reshape(-1, order="F"))
+        if self.warp is not None:
+            r = named.get("rates")
+            r = self.nominal_rates() if r is None else np.asarray(r, float).ravel()
+            if r.size != self.n_rates:
+                raise ValueError(f"warm start: {r.size} phase rates but this build has {self.n_rates} phases")
+            parts.append(r)
         return np.concatenate(parts)
+
+    def physical(self, y, m):
+        """A node's y (engine form, (n_y(m),) or (n_y(m), N)) -> the terms' form: with a
+        warp, qd = q_u / s, qdd = q_uu / s^2 - q_u s_u / s^3 and the t, s tail dropped
+        (numpy or casadi); else y itself."""
+        if self.warp is None:
+            return y
+        na, base = self.n_active, self.n_y_terms(m)
+        cat = np.concatenate if isinstance(y, np.ndarray) else (lambda xs, axis=0: ca.vertcat(*xs))
+        parts = []
+        for j in range(m):
+            b = 3 * na * j
+            s, ds = y[base + 3 * j + 1], y[base + 3 * j + 2]
+            q, qu, quu = y[b : b + na], y[b + na : b + 2 * na], y[b + 2 * na : b + 3 * na]
+            parts += [q, qu / s, quu / s**2 - qu * ds / s**3]
+        parts.append(y[3 * na * m : base])
+        return cat(parts, axis=0)
 
 
 def time_inputs(layout, grp):
@@ -199,6 +263,8 @@ def time_inputs(layout, grp):
     time-weighted (its inverse-dynamics split dropped: the Hessian is AD of the node)."""
     import dataclasses
 
+    if layout.warp is not None:
+        return _warped(layout, grp)
     if not layout.free_time:
         if not grp.time_weighted:
             return grp
@@ -218,6 +284,43 @@ def time_inputs(layout, grp):
     c = outs[1] * T if grp.time_weighted else outs[1]
     wrapped = ca.Function(f"{fun.name()}_free_time", [y, p], [outs[0], c])
     return dataclasses.replace(grp, function=wrapped, outer=None, inner=None, inner_jac=None, time_weighted=False)
+
+
+def _warped(layout, grp):
+    """A group over a warped Layout (free phase durations): its functions of the terms' y
+    composed with Layout.physical; a time-weighted cost (one time per node) times s(u), so
+    that the weights are quadrature weights in u. The inverse-dynamics split is kept
+    (inner and outer composed with the same map), its closed-form Jacobian is not."""
+    import dataclasses
+
+    if grp.engine_inputs:
+        return grp
+    m = grp.times.shape[1]
+    fun = grp.function
+    if fun.size1_in(0) != layout.n_y_terms(m):
+        raise ValueError(f"group {grp.name}: function input of size {fun.size1_in(0)}, layout gives {layout.n_y_terms(m)}")
+    if grp.time_weighted and m != 1:
+        raise ValueError(f"group {grp.name}: a time-weighted cost needs one time per node, got {m}")
+    n_p = fun.size1_in(1)
+    y, p = ca.SX.sym("y", layout.n_y(m)), ca.SX.sym("p", n_p)
+    yt = layout.physical(y, m)
+    s = y[layout.n_y_terms(m) + 1] if grp.time_weighted else 1.0
+
+    def scaled(outs, k_cost):
+        outs = list(outs)
+        outs[k_cost] = outs[k_cost] * s
+        if len(outs) > k_cost + 1:  # the residuals r (c = r^T r)
+            outs[k_cost + 1] = outs[k_cost + 1] * ca.sqrt(s)
+        return outs
+
+    wrapped = ca.Function(f"{fun.name()}_warped", [y, p], scaled(fun(yt, p), 1))
+    split = {}
+    if grp.outer is not None:
+        z = ca.SX.sym("z", grp.outer.size1_in(1))
+        split["outer"] = ca.Function(f"{grp.outer.name()}_warped", [y, z, p], scaled(grp.outer(yt, z, p), 1))
+        split["inner"] = ca.Function(f"{grp.inner.name()}_warped", [y, p], [grp.inner(yt, p)])
+    return dataclasses.replace(grp, function=wrapped, outer=split.get("outer"), inner=split.get("inner"), inner_jac=None,
+                               time_weighted=False)
 
 
 def _to_dm(a):

@@ -51,7 +51,17 @@ $defs:
           additionalProperties: false
           properties:
             name: {type: string}
-            duration: {type: number, exclusiveMinimum: 0, maximum: 1, description: "fraction of the step"}
+            duration:
+              description: "fraction of the step, or free within bounds (fractions of the step; initial places the phase in the normalised time, the initials sum to 1)"
+              oneOf:
+                - {type: number, exclusiveMinimum: 0, maximum: 1}
+                - type: object
+                  additionalProperties: false
+                  required: [initial, min, max]
+                  properties:
+                    initial: {type: number, exclusiveMinimum: 0, maximum: 1}
+                    min: {type: number, exclusiveMinimum: 0, maximum: 1}
+                    max: {type: number, exclusiveMinimum: 0, maximum: 1}
             contacts: {type: array, items: {type: string}, description: "contact groups on the ground; empty: a flight"}
             balance: {enum: [zmp, flight], description: "zmp (default with contacts): the ZMP terms hold; flight (no contacts): no ground reaction"}
             reaction: {enum: [split, free], description: "a double support's ground reactions: split (default), the book's split of one wrench by distance; free, each foot's own wrench (NLP variables), continuous through the switches"}
@@ -71,6 +81,7 @@ $defs:
       between: {type: integer, minimum: 0}
       gauss: {type: integer, minimum: 1}
       phase_points: {type: integer, minimum: 0, description: "extra constraint points inside each phase"}
+      time_blend: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "with free phase durations: the half-width of the clock's change at a switch, as a fraction of the shortest phase (default 0.25; predyn.predict.time_warp)"}
       scaling: {enum: [jacobi, none], description: "variable scaling of the optimal stage (default jacobi)"}
       dynamic_constraints: {enum: [grid, quadrature], description: "where path terms that read the dynamics are imposed"}
       compile: {enum: [auto, tcc, gcc, none], description: "Jacobians and Hessians of the node groups as compiled code, the same numbers as the virtual machine's (auto: every large one with tcc when it is on PATH, else none: 2-3x faster, about 2 s of compiling per large function; gcc: only the inverse dynamics' Jacobian and Hessian, which every dynamics node shares, with gcc -O1 into the persistent cache: 15x faster, about 30 s of compiling once per body; default none)"}

@@ -27,6 +27,7 @@ from predyn.predict.dynamics_split import closed_form_available, inner_jacobian
 from predyn.predict.evaluation import Body, NodeData, Parameters, generic_posture, point_jacobians
 from predyn.predict.gait_terms import ReactionSwitch
 from predyn.predict.term_base import TermContext, cost_term_names
+from predyn.predict.time_warp import TimeWarp
 from predyn.predict.terms import glob_match
 from predyn.tasks.body_task import WholeBodyTask, case_term_specs, merge_over, per_dof_patterns
 
@@ -167,6 +168,11 @@ class TaskKind:
         """The case's phases (predyn.tasks.phases.Phase), from b.jacs and b.npos."""
         raise NotImplementedError
 
+    def duration_bounds(self, b):
+        """(lo, hi) of each phase's duration as fractions of T where some are free (the
+        engine's clock then moves: predyn.predict.time_warp), else None."""
+        return None
+
     def task_data(self, b):
         """The TaskData its terms read (after b.body)."""
         raise NotImplementedError
@@ -249,12 +255,19 @@ def build_body_case(task, case_name, kind, root=".", progress=None, overrides=No
     # knots: uniform, or with a knot at every phase switch (a flight's ballistic centre of
     # mass needs its own knot interval: a cubic's acceleration is linear between knots)
     inner = breakpoints_at([ph.start for ph in phases[1:]], n_cp - 3) if trc.get("knots", "uniform") == "phases" else None
-    layout = Layout(tuple(names[i] for i in active), n_cp, T, breakpoints=inner, extra_channels=n_extra)
+    dur = kind.duration_bounds(b)
+    warp = None if dur is None else TimeWarp.for_phases([0.0] + [ph.end for ph in phases], float(trc.get("time_blend", 0.25)))
+    layout = Layout(tuple(names[i] for i in active), n_cp, T, breakpoints=inner, extra_channels=n_extra, warp=warp)
     groups = assemble_groups(b.body, layout, phases, terms, trc, params, closed_end=kind.closed_end, end_phase=kind.end_phase)
+    if warp is not None:
+        groups += phase_duration_groups(layout, phases, dur, params.size)
     lbx, ubx = control_point_bounds(model, active, frozen, layout)
     release_rest_bounds(terms, layout, lbx, ubx)
     if n_extra:
         lbx, ubx = reaction_channel_bounds(layout, phases, lbx, ubx)
+    if warp is not None:
+        # a rate is a phase's clock (s per unit u): positive, within 10x of the nominal
+        lbx, ubx = np.concatenate([lbx, 0.1 * layout.nominal_rates()]), np.concatenate([ubx, 10.0 * layout.nominal_rates()])
     opts = {f"ipopt.{k}": v for k, v in case.get("ipopt", {}).items()}
     nlp = AssembledNLP(layout, groups, params.size, lbx, ubx, options=opts, progress=progress,
                        compiler=trc.get("compile", "none"), hessian=trc.get("hessian", "split"),
@@ -262,6 +275,19 @@ def build_body_case(task, case_name, kind, root=".", progress=None, overrides=No
     setup = kind.setup(b, layout, nlp, terms, None if data_dir is None else Path(data_dir))
     setup.build_s = time.perf_counter() - t_build
     return setup
+
+
+def phase_duration_groups(layout, phases, bounds, n_p):
+    """The rows of free phase durations over a warped layout: each phase's duration
+    t(end) - t(start) within `bounds` (fractions of T; lo = hi for a fixed phase) and the
+    phases' sum t(1) - t(0) equal to T; one node (start, end) each, in units of T, the
+    function reading the engine's y (its t per time)."""
+    y, p = ca.SX.sym("y", layout.n_y(2)), ca.SX.sym("p", n_p)
+    base, T = layout.n_y_terms(2), float(layout.duration)
+    fun = ca.Function("phase_duration", [y, p], [(y[base + 3] - y[base]) / T, ca.SX(0)], ["y", "p"], ["g", "c"])
+    spans = [(ph.name, ph.start, ph.end, lo, hi) for ph, (lo, hi) in zip(phases, bounds)] + [("step", 0.0, 1.0, 1.0, 1.0)]
+    return [NodeGroup(f"duration_{name}", np.array([[u0, u1]]), fun, np.array([lo]), np.array([hi]), np.array([T]), np.zeros(1),
+                      [f"duration@{name} / T"], engine_inputs=True) for name, u0, u1, lo, hi in spans]
 
 
 def release_rest_bounds(terms, layout, lbx, ubx):
@@ -339,6 +365,7 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end, end_ph
     n_p = params.size
     spline = layout.spline
     T = layout.duration
+    warped = layout.warp is not None
     cgrid = spline.constraint_grid(int(trc["between"]))
     knots = np.round(spline.breakpoints, 12)
     bnds = sorted({0.0, 1.0, *[ph.start for ph in phases], *[ph.end for ph in phases]})
@@ -412,11 +439,14 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end, end_ph
         dyn_quad = [t for t in dyn_terms if t.grid != "knots"]
         sel = np.array([phase_of(u) is ph for u in ug])
         if (cost_terms or dyn_terms) and sel.any():
-            us, ws = ug[sel], T * wg[sel]
+            # quadrature weights in u times T; with free phase durations the engine
+            # multiplies each node's cost by its clock s(u) instead (time_weighted)
+            us, ws = ug[sel], (1.0 if warped else T) * wg[sel]
             inner = [u for u in knots if ph.start < u < ph.end and not np.any(np.isclose(us, u))]
             if len(dyn_quad) < len(dyn_terms):
                 if cost_terms or dyn_quad:
-                    groups_out.append(_group(f"dynamics_{ph.name}", body, dyn_quad, cost_terms, ph, us[:, None], ws, n_p, na))
+                    groups_out.append(_group(f"dynamics_{ph.name}", body, dyn_quad, cost_terms, ph, us[:, None], ws, n_p, na,
+                                             time_weighted=warped))
                 if inner:
                     groups_out.append(_group(f"dynamics_{ph.name}_knots", body, dyn_terms, [], ph, np.array(inner)[:, None],
                                              np.zeros(len(inner)), n_p, na))
@@ -425,7 +455,8 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end, end_ph
                     # the knots inside the phase too (weight 0 in the cost): a cubic's
                     # accelerations, and with them the ZMP, have a kink there
                     us, ws = np.concatenate([us, inner]), np.concatenate([ws, np.zeros(len(inner))])
-                groups_out.append(_group(f"dynamics_{ph.name}", body, dyn_terms, cost_terms, ph, us[:, None], ws, n_p, na))
+                groups_out.append(_group(f"dynamics_{ph.name}", body, dyn_terms, cost_terms, ph, us[:, None], ws, n_p, na,
+                                         time_weighted=warped))
         if dyn_terms:
             # the phase's ends: the quadrature points stop short of them, where a rest
             # start or end has its largest accelerations and a contact switches
@@ -450,8 +481,8 @@ def assemble_groups(body, layout, phases, terms, trc, params, closed_end, end_ph
                 groups_out.append(_group(f"reaction_switch_{ph.name}_{'end' if at_end else 'start'}", body,
                                          [ReactionSwitch(at_end=at_end)], [], ph, np.array([[u]]), np.zeros(1), n_p, na))
     for t in pair_terms:
-        if layout.free_time:
-            raise ValueError(f"term {t.kind!r}: a fixed duration (its difference quotient's step is a fraction of T)")
+        if layout.free_time or warped:
+            raise ValueError(f"term {t.kind!r}: fixed phase durations (its difference quotient's step is a fraction of T)")
         t = dataclasses.replace(t, dt_s=t.step * T)
         for ph in phases:
             if not t.applies_to(ph):
@@ -520,7 +551,7 @@ def _node_data(body, y, p, phase, na, m):
                      y[3 * na * m + ne * j : 3 * na * m + ne * (j + 1)] if ne else None) for j in range(m)]
 
 
-def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
+def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na, time_weighted=False):
     m = times.shape[1]
     n_y = (3 * na + body.extra_channels) * m
     y = ca.SX.sym("y", n_y)
@@ -548,7 +579,7 @@ def _group(name, body, con_terms, cost_terms, phase, times, weights, n_p, na):
     lb = np.concatenate(lbs) if lbs else np.zeros(0)
     ub = np.concatenate(ubs) if ubs else np.zeros(0)
     sc = np.concatenate(scales) if scales else np.zeros(0)
-    return NodeGroup(name, times, fun, lb, ub, sc, np.asarray(weights, float), labels, **split)
+    return NodeGroup(name, times, fun, lb, ub, sc, np.asarray(weights, float), labels, **split, time_weighted=time_weighted)
 
 
 

@@ -9,7 +9,10 @@ normalised time of one step):
       - {name: fore_foot, duration: 0.4, contacts: [ball_l, toe_l]}
       # - {name: flight, duration: 0.3, contacts: []}   (running: no contact)
 
-`duration` is a fraction of the step (the fractions sum to 1); `contacts` names contact
+`duration` is a fraction of the step (the fractions sum to 1), or free within bounds:
+`duration: {initial: 0.28, min: 0.15, max: 0.45}` (fractions of the step; the initials sum
+to 1 and place the phase in the normalised time, the step's T stays L / V; the engine then
+moves the clock, predyn.predict.time_warp). `contacts` names contact
 groups (`contact_groups`: model contact points per part of a foot; a group's name ends in
 _l or _r, the side). A phase with contacts keeps its zero-moment point inside the support
 polygon where the task has a `zmp_support` term (`balance: zmp`); a phase without contacts
@@ -38,7 +41,7 @@ from predyn.errors import InputError
 from predyn.predict.evaluation import Phase, Support, rigid_contact_rows
 
 __all__ = ["mirror_name", "support", "mirror_support", "make_phase", "phase_table", "build_phases", "end_instant", "swing_start",
-           "phase_names"]
+           "phase_names", "duration_bounds"]
 
 BALANCE = ("zmp", "flight")
 
@@ -107,9 +110,16 @@ def phase_table(gait, groups, path, field="gait"):
         if not isinstance(name, str) or not name or name in names:
             raise InputError(path, f"{where}.name", "a phase name not used by an earlier phase", name)
         names.add(name)
-        dur = ph.get("duration")
+        dur, free = ph.get("duration"), None
+        if isinstance(dur, dict):
+            keys = {"initial", "min", "max"}
+            if set(dur) != keys or not all(isinstance(dur[k], (int, float)) for k in keys) \
+                    or not 0.0 < float(dur["min"]) <= float(dur["initial"]) <= float(dur["max"]) <= 1.0:
+                raise InputError(path, f"{where}.duration", "a fraction of the step in (0, 1], or free: {initial, min, max} "
+                                 "fractions with 0 < min <= initial <= max <= 1", dur)
+            free, dur = (float(dur["min"]), float(dur["max"])), float(dur["initial"])
         if not isinstance(dur, (int, float)) or not 0.0 < float(dur) <= 1.0:
-            raise InputError(path, f"{where}.duration", "a fraction of the step in (0, 1]", dur)
+            raise InputError(path, f"{where}.duration", "a fraction of the step in (0, 1], or free: {initial, min, max}", dur)
         contacts = ph.get("contacts", [])
         for j, g in enumerate(contacts):
             if g not in groups:
@@ -137,7 +147,8 @@ def phase_table(gait, groups, path, field="gait"):
             raise InputError(path, f"{where}.heights_m", "level ground (no heights) with reaction: free", heights)
         end = round(u + float(dur), 12)
         out.append({"name": name, "start": u, "end": end, "contacts": list(contacts), "balance": balance,
-                    "heights": {k: float(v) for k, v in heights.items()}, "reaction": reaction, "touch_down": touch_down})
+                    "heights": {k: float(v) for k, v in heights.items()}, "reaction": reaction, "touch_down": touch_down,
+                    "free": free})
         u = end
     if abs(u - 1.0) > 1e-9:
         raise InputError(path, f"{field}.phases", "durations that sum to 1 (fractions of the step)", round(u, 9))
@@ -145,6 +156,17 @@ def phase_table(gait, groups, path, field="gait"):
     if not out[0]["contacts"]:
         raise InputError(path, f"{field}.phases.0.contacts", "the first phase in contact (the step starts at a foot strike)", [])
     return out
+
+
+def duration_bounds(gait, groups, path):
+    """Bounds (lo, hi) of each engine phase's duration as fractions of the case's T (a
+    stride's: of the step's, halved), fixed phases lo = hi; None when every phase is fixed."""
+    table = phase_table(gait, groups, path)
+    if not any(ph["free"] for ph in table):
+        return None
+    steps = int(gait.get("steps", 1))
+    out = [ph["free"] or (ph["end"] - ph["start"],) * 2 for ph in table]
+    return [(lo / steps, hi / steps) for lo, hi in out * steps]
 
 
 def phase_names(gait, steps=None):

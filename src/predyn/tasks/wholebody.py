@@ -23,7 +23,7 @@ from predyn.predict.terms import glob_match
 from predyn.schemas import read_yaml
 from predyn.tasks.body_case import TaskKind, WholeBodySetup, build_body_case, ramped_values
 from predyn.tasks.body_task import load_task_cases
-from predyn.tasks.phases import build_phases, end_instant, mirror_name, phase_table, swing_start
+from predyn.tasks.phases import build_phases, duration_bounds, end_instant, mirror_name, phase_table, swing_start
 
 LB_TO_KG = 0.45359237
 
@@ -64,6 +64,7 @@ class GaitSetup(WholeBodySetup):
         units = {"speed_m_s": "m/s", "step_length_m": "m", "zmp_inside_share": "", "min_zmp_margin_m": "m",
                  "max_torque_limit_ratio": "", "max_torque_limit_ratio_dof": "", "vertical_impulse_ratio": "",
                  "peak_vertical_grf_bw": "body weights", "flight_share": "", "max_flight_reaction_rel": ""}
+        units.update({f"duration_{ph.name}_s": "s" for ph in self.phases if ph.end > ph.start})
         return {**units, "rise_m": "m"} if "rise_m" in self.gait else units
 
     def summary_measures(self, ev):
@@ -125,6 +126,9 @@ class Gait(TaskKind):
 
     def phases(self, b):
         return build_phases(b.model, b.task.data["contact_groups"], b.case["gait"], b.path, b.jacs)
+
+    def duration_bounds(self, b):
+        return duration_bounds(b.case["gait"], b.task.data["contact_groups"], b.path)
 
     def task_data(self, b):
         """The mirror map (symmetry), the start's foot targets (the neutral stance moved

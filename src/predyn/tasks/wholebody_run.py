@@ -246,11 +246,17 @@ def evaluate_grid(setup, x, p, n_points):
     (NaN where the vertical reaction is below NO_ZMP_BELOW_BW), com,
     the node states y (3 n_a, N) and the parameters p."""
     lay = setup.layout
-    u = np.linspace(0.0, 1.0, n_points)
+    u, t = np.linspace(0.0, 1.0, n_points), np.linspace(0.0, lay.duration, n_points)
+    rates = lay.unpack(x).get("rates")
+    if rates is not None:
+        # free phase durations: the grid uniform in physical time, the phases' clocks
+        t = np.linspace(0.0, float(lay.warp.time(1.0, rates)[0]), n_points)
+        u = lay.warp.inverse(t, rates)
+        u[0], u[-1] = 0.0, 1.0
     funs = {ph.name: _output_function(setup, ph) for ph in setup.phases}
     cols, ys = [], []
     for uk in u:
-        y = lay.node_matrix([uk]) @ x
+        y = lay.physical(lay.node_matrix([uk]) @ x, 1)
         ys.append(y)
         cols.append([np.asarray(v) for v in funs[_phase_of(setup, uk).name](y, p)])
     stack = lambda k: np.hstack([c[k] for c in cols])  # noqa: E731
@@ -260,7 +266,10 @@ def evaluate_grid(setup, x, p, n_points):
     zmp, margin = stack(9), np.array([output_margin(c) for c in cols])
     off = fy < NO_ZMP_BELOW_BW * setup.body.mass * setup.body.gravity
     zmp[:, off], margin[off] = np.nan, np.nan
-    return {"t": u * lay.duration, "q": stack(0), "qd": stack(1), "qdd": stack(2), "tau": stack(3), "tau_raw": stack(4),
+    spans = [ph for ph in setup.phases if ph.end > ph.start]
+    durations = (lay.warp.durations_matrix @ rates if rates is not None
+                 else np.array([(ph.end - ph.start) * lay.duration for ph in spans]))
+    return {"t": t, "phase_durations": dict(zip([ph.name for ph in spans], map(float, durations))), "q": stack(0), "qd": stack(1), "qdd": stack(2), "tau": stack(3), "tau_raw": stack(4),
             "grf": {"r": (stack(5), stack(6)), "l": (stack(7), stack(8))}, "zmp": zmp, "margin": margin,
             "com": stack(11), "tau_passive": stack(12), "zmp_height": stack(13).ravel(), "tau_active": stack(3) - stack(12), "phase": [_phase_of(setup, uk).name for uk in u], "y": np.column_stack(ys), "p": np.asarray(p, float)}
 
@@ -314,7 +323,8 @@ def gait_checks(setup, ev):
     v = setup.body.virtual
     scale = np.r_[np.full(3, bw), np.full(3, bw * _leg_length(setup))][:, None]
     resid = np.abs(ev["tau_raw"][v][:, flight]) / scale if flight.any() else np.zeros((6, 1))
-    return {"vertical_impulse_ratio": float(np.trapezoid(fy, ev["t"]) / (bw * setup.layout.duration)),
+    return {"vertical_impulse_ratio": float(np.trapezoid(fy, ev["t"]) / (bw * (ev["t"][-1] - ev["t"][0]))),
+            **{f"duration_{name}_s": d for name, d in ev["phase_durations"].items()},
             "peak_vertical_grf_bw": float(fy.max() / bw), "flight_share": float(flight.mean()),
             "max_flight_reaction_rel": float(resid.max())}
 
