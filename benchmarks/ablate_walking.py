@@ -231,6 +231,10 @@ VARIANTS = {
                                              "tolerance": 6.0, "unit": "deg"}]),
     # a diagnosis: the leading knee nearly straight at heel strike (0..10 deg; Schwartz:
     # about 5), where the step reaches it flexed 24 deg and the pelvis lists 15 deg
+    # the phases' durations free (fractions of the step within 0.05..0.7, T = L / V kept):
+    # does the effort keep Ayyappa's 20 % double support and the heel-off at 60 %?
+    "free_phases": lambda d: {**d, "gait": {**d["gait"], "phases": [
+        dict(ph, duration={"initial": ph["duration"], "min": 0.05, "max": 0.7}) for ph in d["gait"]["phases"]]}},
     "knee_straight_at_heel_strike": lambda d: _terms(d, add=[{"type": "dof_value", "mode": "endpoint", "at": "end",
                                                               "dof": "knee_flexion_r", "value": 5.0, "tolerance": 5.0, "unit": "deg"}]),
 }
@@ -270,7 +274,8 @@ def run_variant(name, fn, case, data_dir, seed=None, noise=0.03, start=None):
           flush=True)
     row = {"variant": name, "case": case, "status": opt["status"], **_angular_momentum(setup, ev), "objective": opt["objective"],
            "feasible_iterations": stages["feasible"]["iterations"], "optimal_iterations": opt["iterations"], "wall_s": wall,
-           "zmp_inside_share": zmp["zmp_inside_share"], "min_zmp_margin_m": zmp["min_zmp_margin_m"], **effort}
+           "zmp_inside_share": zmp["zmp_inside_share"], "min_zmp_margin_m": zmp["min_zmp_margin_m"], **effort,
+           **{f"duration_{k}_s": v for k, v in ev["phase_durations"].items()}}
     for r in cmp.itertuples(index=False):
         row[f"{r.quantity}:peak"] = r.peak_predicted
         row[f"{r.quantity}:min"] = r.min_predicted

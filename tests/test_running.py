@@ -73,3 +73,28 @@ def test_running_step_physics(task):
     assert z["inside"].all(), z[~z["inside"]].to_string()
     # the step is symmetric: the state at T is the start mirrored one step ahead
     np.testing.assert_allclose(mirror_full(setup, ev["q"][:, [0]]), ev["q"][:, [-1]], atol=1e-6)
+
+
+def test_free_phase_durations_at_their_initial_clock_are_the_fixed_step(task):
+    """3_m_s_free_phases at its initial rates (equal: the uniform clock) is the 3_m_s NLP:
+    the same objective and rows at the same control points, and its extra rows are the
+    phases' durations (fractions of T) and their sum. The profiles then agree too."""
+    lm = {"ipopt": {"hessian_approximation": "limited-memory"}}  # no Hessian built: values only
+    fixed = build_wholebody_case(task, "3_m_s", root=REPO, overrides=lm)
+    free = build_wholebody_case(task, "3_m_s_free_phases", root=REPO, overrides=lm)
+    assert free.layout.n_x == fixed.layout.n_x + 3
+    xf = fixed.layout.pack(fixed.initial_guess())
+    xw = free.layout.pack(free.initial_guess())
+    np.testing.assert_array_equal(xw[: xf.size], xf)
+    np.testing.assert_allclose(xw[xf.size :], fixed.layout.duration)
+    ff, gf = (np.asarray(v).ravel() for v in fixed.nlp.fg(xf, fixed.params.pack()))
+    fw, gw = (np.asarray(v).ravel() for v in free.nlp.fg(xw, free.params.pack()))
+    assert fw[0] == pytest.approx(ff[0], rel=1e-12)
+    np.testing.assert_allclose(gw[: gf.size], gf, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(gw[gf.size :], [0.36, 0.36, 0.28, 1.0], atol=1e-12)
+    assert free.nlp.glabels[gf.size :] == [f"duration@{n} / T" for n in ("foot_flat", "fore_foot", "flight", "step")]
+    ew, ef = evaluate_grid(free, xw, free.params.pack(), 21), evaluate_grid(fixed, xf, fixed.params.pack(), 21)
+    np.testing.assert_allclose(ew["t"], ef["t"], atol=1e-14)
+    for k in ("q", "qd", "qdd", "tau"):
+        np.testing.assert_allclose(ew[k], ef[k], rtol=1e-9, atol=1e-9)
+    assert ew["phase_durations"] == pytest.approx({"foot_flat": 0.126, "fore_foot": 0.126, "flight": 0.098})

@@ -22,7 +22,7 @@ RATES = np.array([0.35, 0.6, 0.45])  # s per unit u: phase durations about 0.07,
 
 def test_clock_is_a_smooth_partition_and_integrates_to_its_durations():
     w = TimeWarp.for_phases(BOUNDS)
-    assert w.blend == pytest.approx(0.25 * 0.2)
+    np.testing.assert_allclose(w.blends, [(0.15, 0.25), (0.55, 0.65)])
     u = np.linspace(0.0, 1.0, 40001)
     B = w.basis(u)
     np.testing.assert_allclose(B.sum(axis=1), 1.0, atol=1e-14)
@@ -39,7 +39,7 @@ def test_clock_is_a_smooth_partition_and_integrates_to_its_durations():
     np.testing.assert_allclose(w.durations_matrix @ RATES, D, atol=1e-12)
     np.testing.assert_allclose(w.rates(D), RATES, atol=1e-12)
     # s is C1: no jump of ds/du at the blend's ends; equal rates: the uniform clock t = T u
-    e = np.array([BOUNDS[1] - w.blend, BOUNDS[1] + w.blend, BOUNDS[2] - w.blend, BOUNDS[2] + w.blend])
+    e = np.array(w.blends).ravel()
     np.testing.assert_allclose(w.basis(e - 1e-9, 1) @ RATES, w.basis(e + 1e-9, 1) @ RATES, atol=1e-6)
     np.testing.assert_allclose(w.time(u, np.full(3, 0.5)), 0.5 * u, atol=1e-14)
     # the inverse clock
@@ -48,9 +48,23 @@ def test_clock_is_a_smooth_partition_and_integrates_to_its_durations():
 
 def test_bad_warp_is_refused():
     with pytest.raises(ValueError, match="increase from 0 to 1"):
-        TimeWarp((0.0, 0.5, 0.4, 1.0), 0.01)
-    with pytest.raises(ValueError, match="half the shortest phase"):
-        TimeWarp(BOUNDS, 0.2)
+        TimeWarp((0.0, 0.5, 0.4, 1.0), ((0.4, 0.45), (0.5, 0.55)))
+    with pytest.raises(ValueError, match="not overlap"):
+        TimeWarp(BOUNDS, ((0.15, 0.4), (0.3, 0.65)))
+    with pytest.raises(ValueError, match="inside the two phases"):
+        TimeWarp(BOUNDS, ((0.15, 0.7), (0.75, 0.8)))
+
+
+def test_the_clock_is_constant_through_a_flight():
+    """Into and out of a flight (phase 1 here) the rate changes on the contact side only."""
+    w = TimeWarp.for_phases(BOUNDS, flights=[1])
+    np.testing.assert_allclose(w.blends, [(0.1, 0.2), (0.6, 0.7)])
+    u = np.linspace(0.2, 0.6, 101)
+    s = w.rate(u, RATES)
+    np.testing.assert_allclose(s, RATES[1], atol=1e-15)
+    np.testing.assert_allclose(w.basis(u, 1) @ RATES, 0.0, atol=1e-15)
+    np.testing.assert_allclose(w.durations_matrix @ RATES, [w.time(b, RATES)[0] - w.time(a, RATES)[0]
+                                                            for a, b in zip(BOUNDS[:-1], BOUNDS[1:])], atol=1e-14)
 
 
 def _layout(n=2, warp=True, T=0.8):

@@ -29,39 +29,55 @@ import numpy as np
 __all__ = ["TimeWarp"]
 
 
-def _step(x):
-    """Cubic smoothstep H on [-1, 1] (0 below, 1 above), its derivative and its integral
-    from -1 (G(x) = x for x >= 1: the step's area is that of a unit jump at 0)."""
-    x = np.asarray(x, float)
-    z = np.clip((x + 1.0) / 2.0, 0.0, 1.0)
-    h = z * z * (3.0 - 2.0 * z)
-    dh = np.where((x > -1.0) & (x < 1.0), 3.0 * z * (1.0 - z), 0.0)  # dH/dx = S'(z) / 2
-    g = np.where(x >= 1.0, x, 2.0 * (z**3 - z**4 / 2.0))
+def _step(z):
+    """Cubic smoothstep S on z in [0, 1] (0 below, 1 above), its derivative and its
+    integral from 0 (z - 1/2 above 1: the step's area is that of a unit jump at 1/2)."""
+    z = np.asarray(z, float)
+    c = np.clip(z, 0.0, 1.0)
+    h = c * c * (3.0 - 2.0 * c)
+    dh = np.where((z > 0.0) & (z < 1.0), 6.0 * c * (1.0 - c), 0.0)
+    g = np.where(z >= 1.0, z - 0.5, c**3 - c**4 / 2.0)
     return h, dh, g
 
 
 @dataclass(frozen=True)
 class TimeWarp:
     """Phase clocks over u. bounds: (P + 1,) the phases' ends in u, 0 .. 1 increasing;
-    blend: half-width in u of the rate's change around each switch (0 < blend <= half the
-    shortest phase)."""
+    blends: per inner switch k = 1..P-1 the interval (a, c) of u over which the rate changes
+    from phase k-1's to phase k's (a < c, inside the two phases, not overlapping)."""
 
     bounds: tuple
-    blend: float
+    blends: tuple
 
     def __post_init__(self):
         b = np.asarray(self.bounds, float)
         if b.size < 2 or b[0] != 0.0 or b[-1] != 1.0 or np.any(np.diff(b) <= 0):
             raise ValueError(f"phase bounds must increase from 0 to 1, got {self.bounds}")
-        if not 0.0 < self.blend <= np.diff(b).min() / 2 + 1e-15:
-            raise ValueError(f"blend {self.blend} must be in (0, half the shortest phase {np.diff(b).min() / 2}]")
+        if len(self.blends) != b.size - 2:
+            raise ValueError(f"{b.size - 2} inner switches need as many blends, got {len(self.blends)}")
+        ends = [0.0] + [v for ac in self.blends for v in ac] + [1.0]
+        inside = all(b[k] - 1e-12 <= a < c <= b[k + 2] + 1e-12 for k, (a, c) in enumerate(self.blends))
+        if not inside or np.any(np.diff(ends) < -1e-12):
+            raise ValueError(f"blends {self.blends} must lie inside the two phases of their switch and not overlap")
 
     @classmethod
-    def for_phases(cls, bounds, blend_fraction=0.25):
-        """The warp of phases ending at `bounds` (u) with the rate's change spread over
-        blend_fraction of the shortest phase on each side of a switch."""
+    def for_phases(cls, bounds, blend_fraction=0.25, flights=()):
+        """The warp of phases ending at `bounds` (u): at each switch the rate changes over
+        2 blend_fraction of the shortest phase, centred on the switch, or wholly on the
+        contact side of a switch into or out of a flight (indices in `flights`): a flight's
+        centre of mass falls at exactly g, which a varying clock would ask the spline to
+        follow (measured: running's flight forced shorter then cost 48x the effort)."""
         b = np.asarray(bounds, float)
-        return cls(tuple(float(v) for v in b), float(blend_fraction * np.diff(b).min()))
+        w = 2.0 * blend_fraction * np.diff(b).min()
+        blends = []
+        for k in range(1, b.size - 1):
+            if k in flights:  # phase k is a flight: change before it
+                blends.append((float(b[k] - w), float(b[k])))
+            elif k - 1 in flights:  # leaving a flight: change after it
+                blends.append((float(b[k]), float(b[k] + w)))
+            else:
+                blends.append((float(b[k] - w / 2), float(b[k] + w / 2)))
+        return cls(tuple(float(v) for v in b), tuple(blends))
 
     @property
     def n(self):
@@ -72,13 +88,13 @@ class TimeWarp:
         """(len(u), P) weights: derivative 0: w_i(u) (s = w @ r); 1: dw_i/du; -1: the
         integrals W_i(u) = int_0^u w_i (t = W @ r)."""
         u = np.atleast_1d(np.asarray(u, float))
-        P, b = self.n, self.blend
+        P = self.n
         # H_k: the step at switch k = 1..P-1; w_i = H_i - H_{i+1} with H_0 = 1, H_P = 0
         H = np.zeros((u.size, P + 1))
         H[:, 0] = {0: 1.0, 1: 0.0, -1: 1.0}[derivative] * (u if derivative == -1 else 1.0)
-        for k in range(1, P):
-            h, dh, g = _step((u - self.bounds[k]) / b)
-            H[:, k] = {0: h, 1: dh / b, -1: b * g}[derivative]
+        for k, (a, c) in enumerate(self.blends, start=1):
+            h, dh, g = _step((u - a) / (c - a))
+            H[:, k] = {0: h, 1: dh / (c - a), -1: (c - a) * g}[derivative]
         return H[:, :P] - H[:, 1:]
 
     @cached_property

@@ -256,7 +256,8 @@ def build_body_case(task, case_name, kind, root=".", progress=None, overrides=No
     # mass needs its own knot interval: a cubic's acceleration is linear between knots)
     inner = breakpoints_at([ph.start for ph in phases[1:]], n_cp - 3) if trc.get("knots", "uniform") == "phases" else None
     dur = kind.duration_bounds(b)
-    warp = None if dur is None else TimeWarp.for_phases([0.0] + [ph.end for ph in phases], float(trc.get("time_blend", 0.25)))
+    warp = None if dur is None else TimeWarp.for_phases([0.0] + [ph.end for ph in phases], float(trc.get("time_blend", 0.25)),
+                                                        flights=[k for k, ph in enumerate(phases) if not ph.supports])
     layout = Layout(tuple(names[i] for i in active), n_cp, T, breakpoints=inner, extra_channels=n_extra, warp=warp)
     groups = assemble_groups(b.body, layout, phases, terms, trc, params, closed_end=kind.closed_end, end_phase=kind.end_phase)
     if warp is not None:
