@@ -163,6 +163,11 @@ VARIANTS = {
     # it; the step's pelvis turns until the stance hip sits at its 32 deg internal-rotation
     # limit. Two weights (its size against the effort is not known)
     **{f"discomfort_{w:g}": _with({"type": "discomfort", "mode": "cost", "weight": float(w)}) for w in (0.1, 1)},
+    # a diagnosis: the swing ankle sits at its 20 deg dorsiflexion limit (its position costs
+    # the effort next to nothing: the foot is light); the book's discomfort on the ankles
+    # only (their joint-limit penalties act above 12.5 deg) decides that flat direction
+    **{f"ankle_discomfort_{w:g}": _with({"type": "discomfort", "mode": "cost", "dofs": ["ankle_dorsiflexion_*"],
+                                         "weight": float(w)}) for w in (0.01, 0.1)},
     # a diagnosis: the spine's axial rotations frozen, so that the pelvis cannot turn under
     # a thorax that stays put (the step's spine1 and spine4 sit at their +-13.5 deg limits)
     "spine_rotation_frozen": lambda d: {**d, "freeze": list(d["freeze"]) + ["spine1_rotation", "spine4_rotation"]},

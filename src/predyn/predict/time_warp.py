@@ -6,8 +6,8 @@ The engine's splines live on u in [0, 1] and a task's phases on fixed u-interval
     t(u) = int_0^u s(v) dv,   s(u) = sum_i r_i w_i(u) > 0,
 
 with one rate r_i (s per unit u) per phase, w_i a partition of unity that is 1 inside phase
-i and changes smoothly (a cubic smoothstep, C1) over [u_k - b, u_k + b] around each switch
-u_k. The phase durations D = M r are linear in the rates. Because s is C1, the physical
+i and changes smoothly (a cubic smoothstep, C1) over an interval at each switch u_k
+(centred on it, or on its contact side next to a flight). The phase durations D = M r are linear in the rates. Because s is C1, the physical
 derivatives of a C2 spline q(u),
 
     qd = q_u / s,   qdd = q_uu / s^2 - q_u s_u / s^3,
@@ -65,8 +65,9 @@ class TimeWarp:
         """The warp of phases ending at `bounds` (u): at each switch the rate changes over
         2 blend_fraction of the shortest phase, centred on the switch, or wholly on the
         contact side of a switch into or out of a flight (indices in `flights`): a flight's
-        centre of mass falls at exactly g, which a varying clock would ask the spline to
-        follow (measured: running's flight forced shorter then cost 48x the effort)."""
+        centre of mass falls at exactly g, which a varying clock asks the spline to follow
+        (measured with the change centred: running's flight held shorter cost 50 times the
+        effort, with 4 % of body weight left between the nodes; docs/realism.md)."""
         b = np.asarray(bounds, float)
         w = 2.0 * blend_fraction * np.diff(b).min()
         blends = []

@@ -81,7 +81,7 @@ $defs:
       between: {type: integer, minimum: 0}
       gauss: {type: integer, minimum: 1}
       phase_points: {type: integer, minimum: 0, description: "extra constraint points inside each phase"}
-      time_blend: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "with free phase durations: the half-width of the clock's change at a switch, as a fraction of the shortest phase (default 0.25; predyn.predict.time_warp)"}
+      time_blend: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "with free phase durations: the clock's change at a switch spans 2 x time_blend of the shortest phase, centred on the switch or on its contact side next to a flight (default 0.25; predyn.predict.time_warp)"}
       scaling: {enum: [jacobi, none], description: "variable scaling of the optimal stage (default jacobi)"}
       dynamic_constraints: {enum: [grid, quadrature], description: "where path terms that read the dynamics are imposed"}
       compile: {enum: [auto, tcc, gcc, none], description: "Jacobians and Hessians of the node groups as compiled code, the same numbers as the virtual machine's (auto: every large one with tcc when it is on PATH, else none: 2-3x faster, about 2 s of compiling per large function; gcc: only the inverse dynamics' Jacobian and Hessian, which every dynamics node shares, with gcc -O1 into the persistent cache: 15x faster, about 30 s of compiling once per body; default none)"}

@@ -241,7 +241,8 @@ NO_ZMP_BELOW_BW = 0.01  # vertical reaction (body weights) below which a point h
 
 
 def evaluate_grid(setup, x, p, n_points):
-    """Dict of arrays on a uniform grid of n_points over [0, T]: t (N,), q, qd, qdd, tau,
+    """Dict of arrays on a uniform grid of n_points over [0, T] (in physical time where the
+    phase durations are free): t (N,), phase_durations {phase: s}, q, qd, qdd, tau,
     tau_raw, tau_passive, tau_active (n, N), grf {side: (force (3, N), cop (2, N))}, zmp (2, N), margin (N,)
     (NaN where the vertical reaction is below NO_ZMP_BELOW_BW), com,
     the node states y (3 n_a, N) and the parameters p."""
