@@ -198,7 +198,7 @@ class Layout:
             vals.append(np.repeat(B[r, c], ne))
         if self.warp is not None:
             # t, s, ds/du per time: linear in the rates
-            base, P = self.n_y_terms(m), self.warp.n
+            base = self.n_y_terms(m)
             for d, w in enumerate((-1, 0, 1)):
                 B = self.warp.basis(times.ravel(), w)  # (N m, P)
                 r, c = np.nonzero(np.abs(B) > 1e-15)
