@@ -91,9 +91,11 @@ def test_warped_node_gives_the_physical_derivatives_of_q_of_t():
         assert yt[lay.n_y_terms(1)] == pytest.approx(t0, abs=1e-14)
 
 
-def _arm_problem(warp, rates=None):
+def _arm_problem(warp, split=False):
     """arm2's inverse dynamics on a path group (a time-weighted effort) and an endpoint
-    pair group; with `warp` the phase rates are NLP variables (their durations rows)."""
+    pair group; with `warp` the phase rates are NLP variables (their durations rows);
+    `split`: the path group through its inverse dynamics (the engine's Hessian by the chain
+    rule, as the whole-body nodes)."""
     m = load_model(MODELS / "arm2.yaml")
     dyn = Dynamics(m)
     n = m.ndof
@@ -101,10 +103,15 @@ def _arm_problem(warp, rates=None):
     y, p = ca.SX.sym("y", 3 * n), ca.SX.sym("p", 1)
     tau = dyn.inverse_dynamics(y[:n], y[n : 2 * n], y[2 * n :])
     path = ca.Function("path", [y, p], [tau / 10.0, p[0] * ca.sumsqr(tau)])
+    parts = {}
+    if split:
+        z = ca.SX.sym("z", n)
+        parts = {"inner": ca.Function("tau", [y, p], [tau]),
+                 "outer": ca.Function("path_outer", [y, z, p], [z / 10.0, p[0] * ca.sumsqr(z)])}
     y2 = ca.SX.sym("y2", 6 * n)
     pair = ca.Function("pair", [y2, p], [ca.vertcat(y2[3 * n : 4 * n] - y2[:n] - 1.0, y2[4 * n : 5 * n]), ca.SX(0)])
     ug, wg = lay.spline.gauss_grid(3)
-    groups = [NodeGroup("path", ug[:, None], path, -np.ones(n), np.ones(n), np.ones(n), wg, time_weighted=True),
+    groups = [NodeGroup("path", ug[:, None], path, -np.ones(n), np.ones(n), np.ones(n), wg, time_weighted=True, **parts),
               NodeGroup("pair", np.array([[0.0, 1.0]]), pair, np.zeros(2 * n), np.zeros(2 * n), np.ones(2 * n), np.zeros(1))]
     if warp:
         yd = ca.SX.sym("yd", lay.n_y(2))
@@ -119,8 +126,11 @@ def _arm_problem(warp, rates=None):
     return lay, AssembledNLP(lay, groups, 1, lo, hi)
 
 
-def test_warped_nlp_derivatives_match_ad_and_finite_differences():
-    lay, nlp = _arm_problem(warp=True)
+@pytest.mark.parametrize("split", [False, True])
+def test_warped_nlp_derivatives_match_ad_and_finite_differences(split):
+    lay, nlp = _arm_problem(warp=True, split=split)
+    if split:  # the inverse dynamics' own functions, the clock chained outside them
+        assert nlp.groups[0].inner_map is not None and nlp.groups[0].inner.size1_in(0) == 3 * lay.n_active
     rng = np.random.default_rng(1)
     for _ in range(2):
         xv = np.concatenate([rng.uniform(-1, 1, lay.rates_offset), rng.uniform(0.4, 1.2, 3)])

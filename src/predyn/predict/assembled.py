@@ -68,6 +68,10 @@ class NodeGroup:
     inner: ca.Function | None = None
     # a callable building the Function (y, p) -> (z, dz/dy) of inner in closed form, or None
     inner_jac: object = None
+    # inner reads phi(y) where this is set (SX Function y -> the terms' y: a warped
+    # Layout's physical derivatives); inner's derivatives are then those of the unwarped
+    # node (compiled once per body, shared with fixed-duration builds), chained through phi
+    inner_map: ca.Function | None = None
     # weights are quadrature weights in u and the cost an integral over [0, T]: the engine
     # multiplies it by T (a number, or the variable T of a free-time Layout; s(u) of a warp)
     time_weighted: bool = False
@@ -290,7 +294,7 @@ def _warped(layout, grp):
     """A group over a warped Layout (free phase durations): its functions of the terms' y
     composed with Layout.physical; a time-weighted cost (one time per node) times s(u), so
     that the weights are quadrature weights in u. The inverse-dynamics split is kept
-    (inner and outer composed with the same map), its closed-form Jacobian is not."""
+    (outer composed with the map, inner's derivatives chained through it: NodeGroup.inner_map)."""
     import dataclasses
 
     if grp.engine_inputs:
@@ -318,9 +322,10 @@ def _warped(layout, grp):
     if grp.outer is not None:
         z = ca.SX.sym("z", grp.outer.size1_in(1))
         split["outer"] = ca.Function(f"{grp.outer.name()}_warped", [y, z, p], scaled(grp.outer(yt, z, p), 1))
-        split["inner"] = ca.Function(f"{grp.inner.name()}_warped", [y, p], [grp.inner(yt, p)])
-    return dataclasses.replace(grp, function=wrapped, outer=split.get("outer"), inner=split.get("inner"), inner_jac=None,
-                               time_weighted=False)
+        split["inner_map"] = ca.Function(f"physical_{m}", [y], [yt])
+    return dataclasses.replace(grp, function=wrapped, time_weighted=False, outer=split.get("outer"),
+                               inner=grp.inner if split else None, inner_jac=grp.inner_jac if split else None,
+                               inner_map=split.get("inner_map"))
 
 
 def _to_dm(a):
@@ -696,9 +701,29 @@ class AssembledNLP:
     def _closed_form(self, grp):
         return self.id_jacobian == "closed_form" and grp.outer is not None and grp.inner_jac is not None
 
+    @staticmethod
+    def _phi(grp):
+        """(phi, dphi/dy, d2(w^T phi)/dy2) of a group whose inner reads phi(y) (SX)."""
+        phi = grp.inner_map
+        ys, w = ca.SX.sym("y", phi.size1_in(0)), ca.SX.sym("w", phi.size1_out(0))
+        v = phi(ys)
+        return phi, ca.Function("dphi", [ys], [ca.jacobian(v, ys)]), ca.Function("d2phi", [ys, w], [ca.hessian(ca.dot(w, v), ys)[0]])
+
     def _inner_jacobian(self, grp):
-        """(y, p) -> (z, dz/dy) of a split group's inverse dynamics: the closed form where
-        the group has it and id_jacobian is closed_form, else AD (derived once per body)."""
+        """(y, p) -> (z, dz/dy) of a split group's inverse dynamics (through inner_map
+        where the group has one)."""
+        fj = self._inner_jacobian_terms(grp)
+        if grp.inner_map is None:
+            return fj
+        phi, dphi, _ = self._phi(grp)
+        yv, pv = ca.MX.sym("y", phi.size1_in(0)), ca.MX.sym("p", grp.inner.size1_in(1))
+        z, J = fj(phi(yv), pv)
+        return ca.Function("tau_raw_jac_mapped", [yv, pv], [z, ca.mtimes(J, dphi(yv))])
+
+    def _inner_jacobian_terms(self, grp):
+        """(y, p) -> (z, dz/dy) of a split group's inverse dynamics on the terms' y: the
+        closed form where the group has it and id_jacobian is closed_form, else AD
+        (derived once per body)."""
         inner = grp.inner
         if self._closed_form(grp):
             # built once per inverse dynamics (memo by inner); the recipe names the code of
@@ -741,10 +766,12 @@ class AssembledNLP:
         inner, outer, N = grp.inner, grp.outer, grp.n
         n_y, n_z, n_p = outer.size1_in(0), outer.size1_in(1), outer.size1_in(2)
         y, z, p = ca.SX.sym("y", n_y), ca.SX.sym("z", n_z), ca.SX.sym("p", n_p)
+        n_yi = inner.size1_in(0)  # = n_y unless inner reads inner_map(y)
+        yi = ca.SX.sym("y", n_yi)
 
         def build_inner_hess():
             mu = ca.SX.sym("mu", n_z)
-            return ca.Function("tau_raw_hess", [y, p, mu], [ca.hessian(ca.dot(mu, inner(y, p)), y)[0]])
+            return ca.Function("tau_raw_hess", [yi, p, mu], [ca.hessian(ca.dot(mu, inner(yi, p)), yi)[0]])
 
         def build_outer_hess():
             s, lm = ca.SX.sym("sigma"), ca.SX.sym("lam", grp.n_g)
@@ -754,15 +781,28 @@ class AssembledNLP:
             return ca.Function(f"{grp.name}_outer_hess", [y, z, p, s, lm],
                                [hw[:n_y, :n_y], hw[:n_y, n_y:], hw[n_y:, n_y:], ca.gradient(lag, z)])
 
-        fj = self._inner_jacobian(grp)
         fi = self._native.derived("tau_raw_hess", inner, build_inner_hess, N, shared=True)
         fo = self._native.derived(f"{grp.name}_outer_hess", outer, build_outer_hess, N)
-        Z, JZ = fj.map(N)(Y, P)
-        Hyy, Hyz, Hzz, Gz = fo.map(N)(Y, Z, P, sig, lam)
-        Hin = fi.map(N)(Y, P, Gz)
-        Jb = _blockdiag(JZ, n_y, N)
+        if grp.inner_map is None:
+            Z, JZ = self._inner_jacobian(grp).map(N)(Y, P)
+            Hyy, Hyz, Hzz, Gz = fo.map(N)(Y, Z, P, sig, lam)
+            H = _blockdiag(Hyy + fi.map(N)(Y, P, Gz), n_y, N)
+            Jb = _blockdiag(JZ, n_y, N)
+        else:
+            # z = inner(phi(y)): dz/dy = J_i D, d2(mu^T z)/dy2 = D^T H_i D + d2(w^T phi)/dy2
+            # with w = J_i^T mu (D = dphi/dy; J_i, H_i the unwarped node's, shared)
+            phi, dphi, d2phi = self._phi(grp)
+            Yi = phi.map(N)(Y)
+            Z, JZi = self._inner_jacobian_terms(grp).map(N)(Yi, P)
+            D = _blockdiag(dphi.map(N)(Y), n_y, N)
+            Jb = ca.mtimes(_blockdiag(JZi, n_yi, N), D)
+            Hyy, Hyz, Hzz, Gz = fo.map(N)(Y, Z, P, sig, lam)
+            jm, gm = ca.SX.sym("j", n_z, n_yi), ca.SX.sym("g", n_z)
+            W = ca.Function("jtg", [jm, gm], [ca.mtimes(jm.T, gm)]).map(N)(JZi, Gz)
+            H = (_blockdiag(Hyy + d2phi.map(N)(Y, W), n_y, N)
+                 + ca.mtimes(D.T, ca.mtimes(_blockdiag(fi.map(N)(Yi, P, Gz), n_yi, N), D)))
         K = ca.mtimes(_blockdiag(Hyz, n_z, N), Jb)
-        return _blockdiag(Hyy + Hin, n_y, N) + K + K.T + ca.mtimes(Jb.T, ca.mtimes(_blockdiag(Hzz, n_z, N), Jb))
+        return H + K + K.T + ca.mtimes(Jb.T, ca.mtimes(_blockdiag(Hzz, n_z, N), Jb))
 
     def _scaled_functions(self, exact):
         """The NLP in scaled variables z (x = d * z, d a solver parameter after p):
