@@ -91,26 +91,31 @@ def test_warped_node_gives_the_physical_derivatives_of_q_of_t():
         assert yt[lay.n_y_terms(1)] == pytest.approx(t0, abs=1e-14)
 
 
-def _arm_problem(warp, split=False):
+def _arm_problem(warp, split=False, cheap_middle=False):
     """arm2's inverse dynamics on a path group (a time-weighted effort) and an endpoint
     pair group; with `warp` the phase rates are NLP variables (their durations rows);
     `split`: the path group through its inverse dynamics (the engine's Hessian by the chain
-    rule, as the whole-body nodes)."""
+    rule, as the whole-body nodes); `cheap_middle`: a cost of 1 per second beside the effort,
+    the middle phase's cost weighted 0.1, the phases' durations in 0.05..0.5 s summing to
+    the 0.8 s (a problem whose best split is not the initial one)."""
     m = load_model(MODELS / "arm2.yaml")
     dyn = Dynamics(m)
     n = m.ndof
     lay = Layout(tuple(m.dof_names), 7, 0.8, warp=TimeWarp.for_phases(BOUNDS) if warp else None)
     y, p = ca.SX.sym("y", 3 * n), ca.SX.sym("p", 1)
     tau = dyn.inverse_dynamics(y[:n], y[n : 2 * n], y[2 * n :])
-    path = ca.Function("path", [y, p], [tau / 10.0, p[0] * ca.sumsqr(tau)])
+    rate = 1.0 if cheap_middle else 0.0
+    path = ca.Function("path", [y, p], [tau / 10.0, p[0] * (ca.sumsqr(tau) + rate)])
     parts = {}
     if split:
         z = ca.SX.sym("z", n)
         parts = {"inner": ca.Function("tau", [y, p], [tau]),
-                 "outer": ca.Function("path_outer", [y, z, p], [z / 10.0, p[0] * ca.sumsqr(z)])}
+                 "outer": ca.Function("path_outer", [y, z, p], [z / 10.0, p[0] * (ca.sumsqr(z) + rate)])}
     y2 = ca.SX.sym("y2", 6 * n)
     pair = ca.Function("pair", [y2, p], [ca.vertcat(y2[3 * n : 4 * n] - y2[:n] - 1.0, y2[4 * n : 5 * n]), ca.SX(0)])
     ug, wg = lay.spline.gauss_grid(3)
+    if cheap_middle:
+        wg = wg * np.where((ug > BOUNDS[1]) & (ug < BOUNDS[2]), 0.1, 1.0)
     groups = [NodeGroup("path", ug[:, None], path, -np.ones(n), np.ones(n), np.ones(n), wg, time_weighted=True, **parts),
               NodeGroup("pair", np.array([[0.0, 1.0]]), pair, np.zeros(2 * n), np.zeros(2 * n), np.ones(2 * n), np.zeros(1))]
     if warp:
@@ -119,6 +124,9 @@ def _arm_problem(warp, split=False):
         dur = ca.Function("dur", [yd, p], [yd[b + 3] - yd[b], ca.SX(0)])
         groups.append(NodeGroup("durations", np.array([[0.0, 0.2], [0.2, 0.6], [0.6, 1.0]]), dur, np.array([0.05]),
                                 np.array([0.5]), np.ones(1), np.zeros(3), engine_inputs=True))
+        if cheap_middle:
+            groups.append(NodeGroup("total", np.array([[0.0, 1.0]]), dur, np.array([0.8]), np.array([0.8]), np.ones(1),
+                                    np.zeros(1), engine_inputs=True))
     nx = lay.n_x
     lo, hi = -np.full(nx, 3.0), np.full(nx, 3.0)
     if warp:
@@ -150,3 +158,29 @@ def test_equal_rates_are_the_fixed_duration_nlp():
     assert fw == pytest.approx(ff[0], rel=1e-12)
     np.testing.assert_allclose(gw[: gf.size], gf, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(gw[gf.size :], 0.8 * np.diff(BOUNDS), atol=1e-12)
+
+
+def test_free_durations_are_no_worse_than_any_fixed_split():
+    """The oracle is the fixed-duration problem itself: the free split's optimum against
+    the same problem with its rates held at other splits (same total), each solved on its
+    own. A cost of 1 per second, ten times cheaper in the middle phase, moves the split
+    away from the initial 0.16 / 0.32 / 0.32 s; no held split does better, and the free
+    one is the best of them to the solver's tolerance."""
+    lay, nlp = _arm_problem(warp=True, split=True, cheap_middle=True)
+    k, M = lay.rates_offset, lay.warp.durations_matrix
+    x0 = np.concatenate([np.zeros(k), lay.nominal_rates()])
+    free = nlp.solve(x0, np.array([1.0]), "optimal", {"ipopt.print_level": 0})
+    assert free["success"]
+    D = M @ free["x"][k:]
+    assert D.sum() == pytest.approx(0.8, abs=1e-8)
+    assert np.abs(D - M @ lay.nominal_rates()).max() > 0.02  # it moved
+    lo, hi = nlp.lbx.copy(), nlp.ubx.copy()
+    for shift in ([0.0, 0.05, -0.05], [0.0, -0.05, 0.05], [0.03, -0.03, 0.0], [-0.03, 0.0, 0.03]):
+        r = lay.warp.rates(D + np.array(shift))
+        nlp.lbx[k:], nlp.ubx[k:] = r, r
+        x1 = free["x"].copy()
+        x1[k:] = r
+        held = nlp.solve(x1, np.array([1.0]), "optimal", {"ipopt.print_level": 0})
+        nlp.lbx, nlp.ubx = lo.copy(), hi.copy()
+        assert held["success"]
+        assert held["f"] > free["f"] - 1e-9, (shift, held["f"], free["f"])
