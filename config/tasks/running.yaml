@@ -124,8 +124,9 @@ cases:
         - {name: flight, duration: 0.4, contacts: []}
     initial: {ramp: {pelvis_tx: [-0.25, 1.08]}}
   # the same step with the stance's and flight's durations free (fractions of the step
-  # within 0.1..0.6 each, the step's T = L / V kept): the optimiser chooses the contact
-  # time (predyn.predict.time_warp); the fixed split above is a guess from Munro et al.
+  # within 0.1..0.6 each, the step's T = L / V kept; predyn.predict.time_warp), started
+  # from 3_m_s's split (Munro et al.): it keeps that split within 1 %, a sharp local
+  # minimum; another start ends elsewhere (docs/realism.md, "Free phase durations")
   - name: 3_m_s_free_phases
     gait:
       phases:
