@@ -121,7 +121,7 @@ def solve_stages(setup, params=None, progress=None, start=None):
 def _best_of_starts(setup, first, x1, p_opt, options, scale, starts, j_scale, progress):
     """The optimal stage from n starts, the lowest objective among those that succeed: the
     feasible point, then n - 1 copies of it with every variable moved by N(0, sd) (rad, m;
-    seeds seed + 1, ...; clipped to the bounds). A whole-body step's optimal stage ends in
+    free phase durations' rates in s per unit u; seeds seed + 1, ...; clipped to the bounds). A whole-body step's optimal stage ends in
     one of several local optima, chosen by its path (a weight changed by 1e-14 of itself
     moved the walking step's hip flexion by 26 deg: docs/realism.md, "Heel rise adopted");
     the best of a few starts is an answer less at the mercy of rounding. Records
