@@ -162,8 +162,8 @@ class Layout:
         return 3 * self.n_active * m + len(self.aux_names)
 
     def node_matrix(self, times):
-        """Sparse (n_y, n_x) A of one node with the given normalised times (with free time,
-        the derivatives are those in u: the node functions scale them by T)."""
+        """Sparse (n_y, n_x) A of one node with the given normalised times (with free time
+        or a warp, the derivatives are those in u: the node functions make them physical)."""
         return self.node_matrices(np.asarray(times, float)[None, :])
 
     def node_matrices(self, times):
@@ -264,7 +264,8 @@ def time_inputs(layout, grp):
     """The group as the engine evaluates it over `layout`: with a fixed T, a time-weighted
     group's weights times T; with a free T, its function of y' (derivatives in u, T in
     the auxiliaries) -> h(y, p) with qd = q_u / T, qdd = q_uu / T^2, the cost times T when
-    time-weighted (its inverse-dynamics split dropped: the Hessian is AD of the node)."""
+    time-weighted (its inverse-dynamics split dropped: the Hessian is AD of the node);
+    with free phase durations (layout.warp), _warped."""
     import dataclasses
 
     if layout.warp is not None:
@@ -310,18 +311,15 @@ def _warped(layout, grp):
     yt = layout.physical(y, m)
     s = y[layout.n_y_terms(m) + 1] if grp.time_weighted else 1.0
 
-    def scaled(outs, k_cost):
-        outs = list(outs)
-        outs[k_cost] = outs[k_cost] * s
-        if len(outs) > k_cost + 1:  # the residuals r (c = r^T r)
-            outs[k_cost + 1] = outs[k_cost + 1] * ca.sqrt(s)
-        return outs
+    def scaled(outs):
+        # (g, c[, r]): the cost times s, its residuals (c = r^T r) times sqrt(s)
+        return [outs[0], outs[1] * s] + ([outs[2] * ca.sqrt(s)] if len(outs) > 2 else [])
 
-    wrapped = ca.Function(f"{fun.name()}_warped", [y, p], scaled(fun(yt, p), 1))
+    wrapped = ca.Function(f"{fun.name()}_warped", [y, p], scaled(fun(yt, p)))
     split = {}
     if grp.outer is not None:
         z = ca.SX.sym("z", grp.outer.size1_in(1))
-        split["outer"] = ca.Function(f"{grp.outer.name()}_warped", [y, z, p], scaled(grp.outer(yt, z, p), 1))
+        split["outer"] = ca.Function(f"{grp.outer.name()}_warped", [y, z, p], scaled(grp.outer(yt, z, p)))
         split["inner_map"] = ca.Function(f"physical_{m}", [y], [yt])
     return dataclasses.replace(grp, function=wrapped, time_weighted=False, outer=split.get("outer"),
                                inner=grp.inner if split else None, inner_jac=grp.inner_jac if split else None,
