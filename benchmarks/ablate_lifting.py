@@ -60,6 +60,22 @@ def _add_terms(name, *terms):
     return f
 
 
+def _settle(d, settle_s=0.45):
+    c = next(c for c in d["cases"] if c["name"] == CASE)
+    lift = float(c["duration_s"])
+    u = lift / (lift + settle_s)
+    terms = []
+    for t in c.get("terms", d["terms"]):
+        if t["type"] == "hand_grip" and t.get("at") == "end":
+            terms += [dict(t, at=u), t]
+        else:
+            terms.append(t)
+    c["terms"] = terms
+    c["duration_s"] = lift + settle_s
+    c["transcription"] = {**d.get("transcription", {}), **c.get("transcription", {}), "control_points": 8}
+    return d
+
+
 CASE = "millard2017_stoop"
 UPRIGHT_TRUNK = {"type": "segment_inclination", "mode": "endpoint", "at": "end", "max_deg": 10.0,
                  "segments": [["midhip", "spine1"], ["spine4", "neck_lower"]]}
@@ -116,6 +132,25 @@ VARIANTS = {
     # lumbar passive stiffness alone (Anderson 1999's lumbar set on the summed spine
     # flexion, config/passive/lumbar_only written by this script from anderson1999.yaml)
     "lumbar_passive": lambda d: {**d, "passive_moments": {"table": str(_lumbar_table())}},
+    # the measured lift's 100 % (the box's arrival) is not a rest posture: the subject's
+    # hips still extend at ~50 deg/s and the trunk leans 16-18 deg forward there
+    # (results/mocap/stoop*/joints.parquet); the task without the body at rest and upright
+    # at the end (the box's end placement kept)
+    "end_moving": lambda d: {**d, "terms": [t for t in d["terms"] if not (t["type"] in ("rest", "segment_inclination")
+                                                                            and t.get("at") == "end")]},
+    "end_moving_upright": lambda d: {**d, "terms": [t for t in d["terms"] if not (t["type"] == "rest" and t.get("at") == "end")]},
+    # the spine is four flexion joints in series that carry nearly the same moment (one
+    # erector spinae): with each normalised by 250 N m the effort counts that moment four
+    # times; 500 N m per joint (= 250 sqrt(4)) counts it once
+    "spine_once": lambda d: {**d, "torque_limits_Nm": {k: (500.0 if k == "spine*_flexion" else v) for k, v in d["torque_limits_Nm"].items()}},
+    "spine_once_end_moving": lambda d: VARIANTS["spine_once"](VARIANTS["end_moving_upright"](d)),
+    # the lift (1.12 s to the box's arrival) and then the body coming to rest standing with
+    # the box held at its end placement (0.45 s: arrival to the excerpts' end in both
+    # trials), the rest and upright conditions at the end of that
+    "settle": _settle,
+    "settle_spine_once": lambda d: VARIANTS["spine_once"](_settle(d)),
+    "spine_once_lumbar_passive": lambda d: VARIANTS["spine_once"](VARIANTS["lumbar_passive"](d)),
+    "spine_once_passive": lambda d: VARIANTS["spine_once"](VARIANTS["passive"](d)),
 }
 
 
