@@ -73,3 +73,33 @@ identify:
     train: [{trial: stoop2}]
     test: [{trial: stoop1}]
     optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 10}
+  # The spine's share of the effort (docs/realism.md "The end frame is not a rest posture,
+  # and the spine's effort counts one moment four times"): the four spine flexions, each
+  # normalised by 250 N m, count one extensor moment four times. An effort over every DOF
+  # but the spine flexions beside the case's effort lowers the spine's relative cost as
+  # its weight rises (weight 0: the task's cost), so the fit can choose how often the
+  # spine is counted. Two log-ratios; maxfev 15.
+  - name: stoop_spine_share_fold1
+    description: "millard2017_stoop: effort + effort without the spine flexions + stability, fitted to stoop1, tested on stoop2"
+    task: config/tasks/lifting.yaml
+    case: millard2017_stoop
+    terms: [effort, effort_body, stability]
+    add_terms:
+      - {type: joint_torques, normalise: true, name: effort_body, weight: 0.0, exclude_dofs: ["spine*_flexion"]}
+    default: {effort: 0.1, effort_body: 0.0, stability: 0.9}
+    start: {effort: 0.1, effort_body: 0.1, stability: 0.8}
+    train: [{trial: stoop1}]
+    test: [{trial: stoop2}]
+    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 15}
+  - name: stoop_spine_share_fold2
+    description: "millard2017_stoop: effort + effort without the spine flexions + stability, fitted to stoop2, tested on stoop1"
+    task: config/tasks/lifting.yaml
+    case: millard2017_stoop
+    terms: [effort, effort_body, stability]
+    add_terms:
+      - {type: joint_torques, normalise: true, name: effort_body, weight: 0.0, exclude_dofs: ["spine*_flexion"]}
+    default: {effort: 0.1, effort_body: 0.0, stability: 0.9}
+    start: {effort: 0.1, effort_body: 0.1, stability: 0.8}
+    train: [{trial: stoop2}]
+    test: [{trial: stoop1}]
+    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 15}
