@@ -151,6 +151,18 @@ VARIANTS = {
     "settle_spine_once": lambda d: VARIANTS["spine_once"](_settle(d)),
     "spine_once_lumbar_passive": lambda d: VARIANTS["spine_once"](VARIANTS["lumbar_passive"](d)),
     "spine_once_passive": lambda d: VARIANTS["spine_once"](VARIANTS["passive"](d)),
+    # the weights rule identify fitted (config/identify_lifting.yaml, stoop_spine_share_fold1
+    # and _fold2 end at the same weights): the effort, an effort without the spine
+    # flexions beside it, and the stability
+    "spine_share_identified": lambda d: _case(_add_terms(CASE, {"type": "joint_torques", "mode": "cost", "normalise": True, "name": "effort_body",
+                                                                "weight": 0.40807, "exclude_dofs": ["spine*_flexion"]})(d), CASE,
+                                              weights={"effort": 0.15012, "effort_body": 0.40807, "stability": 0.44181}),
+    # the same fitted with each inner solve from the case's guess (stoop_spine_share_guess_fold1/2)
+    "spine_share_guess_identified": lambda d: _case(_add_terms(CASE, {"type": "joint_torques", "mode": "cost", "normalise": True,
+                                                                      "name": "effort_body", "weight": 0.231969,
+                                                                      "exclude_dofs": ["spine*_flexion"]})(d), CASE,
+                                                    weights={"effort": 0.085337, "effort_body": 0.231969, "stability": 0.682694}),
+    "settle_spine_share_guess_identified": lambda d: _settle(VARIANTS["spine_share_guess_identified"](d)),
 }
 
 

@@ -103,3 +103,32 @@ identify:
     train: [{trial: stoop2}]
     test: [{trial: stoop1}]
     optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 15}
+  # The same with each inner solve from the case's own feasible point (inner_start: guess):
+  # the warm-started chain above ends in an optimum the case, solved from its guess, does not
+  # reach (docs/realism.md); these weights are those of the case's own path.
+  - name: stoop_spine_share_guess_fold1
+    description: "millard2017_stoop: effort + effort without the spine flexions + stability, fitted to stoop1, tested on stoop2"
+    task: config/tasks/lifting.yaml
+    case: millard2017_stoop
+    terms: [effort, effort_body, stability]
+    add_terms:
+      - {type: joint_torques, normalise: true, name: effort_body, weight: 0.0, exclude_dofs: ["spine*_flexion"]}
+    default: {effort: 0.1, effort_body: 0.0, stability: 0.9}
+    start: {effort: 0.1, effort_body: 0.1, stability: 0.8}
+    train: [{trial: stoop1}]
+    test: [{trial: stoop2}]
+    inner_start: guess
+    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 15}
+  - name: stoop_spine_share_guess_fold2
+    description: "millard2017_stoop: effort + effort without the spine flexions + stability, fitted to stoop2, tested on stoop1"
+    task: config/tasks/lifting.yaml
+    case: millard2017_stoop
+    terms: [effort, effort_body, stability]
+    add_terms:
+      - {type: joint_torques, normalise: true, name: effort_body, weight: 0.0, exclude_dofs: ["spine*_flexion"]}
+    default: {effort: 0.1, effort_body: 0.0, stability: 0.9}
+    start: {effort: 0.1, effort_body: 0.1, stability: 0.8}
+    train: [{trial: stoop2}]
+    test: [{trial: stoop1}]
+    inner_start: guess
+    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 15}
