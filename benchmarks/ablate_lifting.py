@@ -61,6 +61,9 @@ def _add_terms(name, *terms):
 
 
 def _settle(d, settle_s=0.45):
+    """The stoop case as the lift (its duration_s, to the box's arrival) and `settle_s`
+    more seconds to the rest end: the hands on the box's end placement at the arrival
+    and at the end, 8 control points for the longer span."""
     c = next(c for c in d["cases"] if c["name"] == CASE)
     lift = float(c["duration_s"])
     u = lift / (lift + settle_s)

@@ -94,13 +94,13 @@ VARIANTS = {
     "gauss_newton": {"transcription": {"cost_hessian": "gauss_newton"}},
     # the optimal stage's tolerance 1e-8 -> 1e-6 (the tail of its iterations)
     "opt_tol_1e-6": {"ipopt_optimal": {"tol": 1.0e-6, "constr_viol_tol": 1.0e-8}},
-    # lifting's exit (config/tasks/lifting.yaml): acceptable once the objective's relative
-    # change stays below 1e-6 over 5 iterations with the constraints met to 1e-8
     # the feasibility stage stopped at its first iterate within 1e-8 of every constraint
     # (its objective is zero: the iterations after that only converge its multipliers)
     "feasible_exit": {"ipopt_feasible": {"hessian_approximation": "limited-memory", "acceptable_iter": 1, "acceptable_tol": 1.0e10,
                                          "acceptable_constr_viol_tol": 1.0e-8, "acceptable_dual_inf_tol": 1.0e10,
                                          "acceptable_compl_inf_tol": 1.0e10, "acceptable_obj_change_tol": 1.0e20}},
+    # lifting's exit (config/tasks/lifting.yaml): acceptable once the objective's relative
+    # change stays below 1e-6 over 5 iterations with the constraints met to 1e-8
     "opt_acceptable_obj": {"ipopt_optimal": {"acceptable_iter": 5, "acceptable_obj_change_tol": 1.0e-6, "acceptable_constr_viol_tol": 1.0e-8,
                                              "acceptable_compl_inf_tol": 1.0e-6, "acceptable_tol": 1.0e-2, "acceptable_dual_inf_tol": 1.0e10}},
 }
