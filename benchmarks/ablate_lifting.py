@@ -79,6 +79,12 @@ def _settle(d, settle_s=0.45):
     return d
 
 
+def _upright(d, max_deg):
+    """The task's upright end (segment_inclination at the end) with bound `max_deg`."""
+    d["terms"] = [dict(t, max_deg=max_deg) if t["type"] == "segment_inclination" else t for t in d["terms"]]
+    return d
+
+
 CASE = "millard2017_stoop"
 UPRIGHT_TRUNK = {"type": "segment_inclination", "mode": "endpoint", "at": "end", "max_deg": 10.0,
                  "segments": [["midhip", "spine1"], ["spine4", "neck_lower"]]}
@@ -166,6 +172,12 @@ VARIANTS = {
                                                                       "exclude_dofs": ["spine*_flexion"]})(d), CASE,
                                                     weights={"effort": 0.085337, "effort_body": 0.231969, "stability": 0.682694}),
     "settle_spine_share_guess_identified": lambda d: _settle(VARIANTS["spine_share_guess_identified"](d)),
+    # with those weights, the end without rest (the measured arrival is not one), and the
+    # upright bound at 20 deg (the trials' pelvis 13-14 and thorax 16-18 deg at the arrival)
+    # (the term changes first: the added term gives the case its own list)
+    "spine_share_guess_end_moving": lambda d: VARIANTS["spine_share_guess_identified"](VARIANTS["end_moving_upright"](d)),
+    "spine_share_guess_upright_20": lambda d: VARIANTS["spine_share_guess_identified"](_upright(d, 20.0)),
+    "spine_share_guess_end_moving_upright_20": lambda d: VARIANTS["spine_share_guess_identified"](_upright(VARIANTS["end_moving_upright"](d), 20.0)),
 }
 
 
