@@ -2,8 +2,8 @@
 
     .venv/bin/python benchmarks/ablate_lifting.py [--variants default,upright_end,...] [--case millard2017_stoop]
 
-Each variant is config/tasks/lifting.yaml with one change or a named combination of them (a function of the task's YAML
-dict, written to a temporary task file). The case is solved (both stages) and compared,
+Each variant is config/tasks/lifting.yaml with one change or a named combination of them
+(a function of the task's YAML dict, written to a temporary task file). The case is solved (both stages) and compared,
 as rule validate_lifting does (predyn.validate.lifting.run), with each Millard 2017 stoop
 trial on its own (results/mocap/stoop{1,2}/determinants.parquet and grf.parquet from the
 mocap stage: `tools/run.sh results/mocap/stoop1/determinants.parquet ...` first).
