@@ -79,6 +79,15 @@ def _settle(d, settle_s=0.45):
     return d
 
 
+def _spine_share(effort, effort_body, stability):
+    """The stoop case with an effort over every DOF but the spine flexions beside its
+    effort (config/identify_lifting.yaml's `effort_body`) and the three weights."""
+    body = {"type": "joint_torques", "mode": "cost", "normalise": True, "name": "effort_body", "weight": effort_body,
+            "exclude_dofs": ["spine*_flexion"]}
+    weights = {"effort": effort, "effort_body": effort_body, "stability": stability}
+    return lambda d: _case(_add_terms(CASE, body)(d), CASE, weights=weights)
+
+
 def _upright(d, max_deg):
     """The task's upright end (segment_inclination at the end) with bound `max_deg`."""
     d["terms"] = [dict(t, max_deg=max_deg) if t["type"] == "segment_inclination" else t for t in d["terms"]]
@@ -163,14 +172,9 @@ VARIANTS = {
     # the weights rule identify fitted (config/identify_lifting.yaml, stoop_spine_share_fold1
     # and _fold2 end at the same weights): the effort, an effort without the spine
     # flexions beside it, and the stability
-    "spine_share_identified": lambda d: _case(_add_terms(CASE, {"type": "joint_torques", "mode": "cost", "normalise": True, "name": "effort_body",
-                                                                "weight": 0.40807, "exclude_dofs": ["spine*_flexion"]})(d), CASE,
-                                              weights={"effort": 0.15012, "effort_body": 0.40807, "stability": 0.44181}),
+    "spine_share_identified": _spine_share(0.15012, 0.40807, 0.44181),
     # the same fitted with each inner solve from the case's guess (stoop_spine_share_guess_fold1/2)
-    "spine_share_guess_identified": lambda d: _case(_add_terms(CASE, {"type": "joint_torques", "mode": "cost", "normalise": True,
-                                                                      "name": "effort_body", "weight": 0.231969,
-                                                                      "exclude_dofs": ["spine*_flexion"]})(d), CASE,
-                                                    weights={"effort": 0.085337, "effort_body": 0.231969, "stability": 0.682694}),
+    "spine_share_guess_identified": _spine_share(0.085337, 0.231969, 0.682694),
     "settle_spine_share_guess_identified": lambda d: _settle(VARIANTS["spine_share_guess_identified"](d)),
     # with those weights, the end without rest (the measured arrival is not one), and the
     # upright bound at 20 deg (the trials' pelvis 13-14 and thorax 16-18 deg at the arrival)

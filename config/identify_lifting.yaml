@@ -79,7 +79,8 @@ identify:
   # but the spine flexions beside the case's effort lowers the spine's relative cost as
   # its weight rises (weight 0: the task's cost), so the fit can choose how often the
   # spine is counted. Two log-ratios; maxfev 15.
-  - name: stoop_spine_share_fold1
+  - &spine_share
+    name: stoop_spine_share_fold1
     description: "millard2017_stoop: effort + effort without the spine flexions + stability, fitted to stoop1, tested on stoop2"
     task: config/tasks/lifting.yaml
     case: millard2017_stoop
@@ -91,75 +92,31 @@ identify:
     train: [{trial: stoop1}]
     test: [{trial: stoop2}]
     optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 15}
-  - name: stoop_spine_share_fold2
+  - &spine_share_fold2
+    <<: *spine_share
+    name: stoop_spine_share_fold2
     description: "millard2017_stoop: effort + effort without the spine flexions + stability, fitted to stoop2, tested on stoop1"
-    task: config/tasks/lifting.yaml
-    case: millard2017_stoop
-    terms: [effort, effort_body, stability]
-    add_terms:
-      - {type: joint_torques, normalise: true, name: effort_body, weight: 0.0, exclude_dofs: ["spine*_flexion"]}
-    default: {effort: 0.1, effort_body: 0.0, stability: 0.9}
-    start: {effort: 0.1, effort_body: 0.1, stability: 0.8}
     train: [{trial: stoop2}]
     test: [{trial: stoop1}]
-    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 15}
   # The same with each inner solve from the case's own feasible point (inner_start: guess):
   # the warm-started chain above ends in an optimum the case, solved from its guess, does not
   # reach (docs/realism.md); these weights are those of the case's own path.
-  - name: stoop_spine_share_guess_fold1
-    description: "millard2017_stoop: effort + effort without the spine flexions + stability, fitted to stoop1, tested on stoop2"
-    task: config/tasks/lifting.yaml
-    case: millard2017_stoop
-    terms: [effort, effort_body, stability]
-    add_terms:
-      - {type: joint_torques, normalise: true, name: effort_body, weight: 0.0, exclude_dofs: ["spine*_flexion"]}
-    default: {effort: 0.1, effort_body: 0.0, stability: 0.9}
-    start: {effort: 0.1, effort_body: 0.1, stability: 0.8}
-    train: [{trial: stoop1}]
-    test: [{trial: stoop2}]
+  - <<: *spine_share
+    name: stoop_spine_share_guess_fold1
     inner_start: guess
-    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 15}
-  - name: stoop_spine_share_guess_fold2
-    description: "millard2017_stoop: effort + effort without the spine flexions + stability, fitted to stoop2, tested on stoop1"
-    task: config/tasks/lifting.yaml
-    case: millard2017_stoop
-    terms: [effort, effort_body, stability]
-    add_terms:
-      - {type: joint_torques, normalise: true, name: effort_body, weight: 0.0, exclude_dofs: ["spine*_flexion"]}
-    default: {effort: 0.1, effort_body: 0.0, stability: 0.9}
-    start: {effort: 0.1, effort_body: 0.1, stability: 0.8}
-    train: [{trial: stoop2}]
-    test: [{trial: stoop1}]
+  - <<: *spine_share_fold2
+    name: stoop_spine_share_guess_fold2
     inner_start: guess
-    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 15}
   # The same candidates with the loss over the three determinants issue 17's lifting bars
   # name (hip, knee and trunk flexion; the fit table still reports all six): the six-angle
   # loss is dominated by the trunk's and shoulders' ~30 deg errors and traded the hips away.
-  - name: stoop_spine_share_hkt_fold1
+  - <<: *spine_share
+    name: stoop_spine_share_hkt_fold1
     description: "millard2017_stoop: effort + effort without the spine flexions + stability, loss over hip, knee, trunk; fitted to stoop1, tested on stoop2"
-    task: config/tasks/lifting.yaml
-    case: millard2017_stoop
-    terms: [effort, effort_body, stability]
-    add_terms:
-      - {type: joint_torques, normalise: true, name: effort_body, weight: 0.0, exclude_dofs: ["spine*_flexion"]}
-    default: {effort: 0.1, effort_body: 0.0, stability: 0.9}
-    start: {effort: 0.1, effort_body: 0.1, stability: 0.8}
     determinants: [hip_flexion, knee_flexion, trunk_flexion]
-    train: [{trial: stoop1}]
-    test: [{trial: stoop2}]
     inner_start: guess
-    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 15}
-  - name: stoop_spine_share_hkt_fold2
+  - <<: *spine_share_fold2
+    name: stoop_spine_share_hkt_fold2
     description: "millard2017_stoop: effort + effort without the spine flexions + stability, loss over hip, knee, trunk; fitted to stoop2, tested on stoop1"
-    task: config/tasks/lifting.yaml
-    case: millard2017_stoop
-    terms: [effort, effort_body, stability]
-    add_terms:
-      - {type: joint_torques, normalise: true, name: effort_body, weight: 0.0, exclude_dofs: ["spine*_flexion"]}
-    default: {effort: 0.1, effort_body: 0.0, stability: 0.9}
-    start: {effort: 0.1, effort_body: 0.1, stability: 0.8}
     determinants: [hip_flexion, knee_flexion, trunk_flexion]
-    train: [{trial: stoop2}]
-    test: [{trial: stoop1}]
     inner_start: guess
-    optimizer: {method: Nelder-Mead, step: 1.0, xatol: 0.01, fatol: 0.01, maxfev: 15}
